@@ -6,6 +6,7 @@ pub mod control;
 pub mod diagnostic;
 pub mod ir;
 pub mod model;
+pub mod plan;
 pub mod sim;
 pub mod span;
 mod suggest;
