@@ -1,7 +1,9 @@
 //! `cargo bench --bench rclf`: one evaluation of the kinematic RCLF law (target under 1 us).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use missionc::control::rclf::{kinematic_schedule, KinematicRclf, Reference, ScheduleMetric};
+use missionc::control::rclf::{
+    kinematic_schedule, Envelope, KinematicRclf, Reference, ScheduleMetric,
+};
 use missionc::model::kinematic::RateLimits;
 use nalgebra::{SVector, Vector3};
 use std::hint::black_box;
@@ -37,6 +39,10 @@ fn bench_law(c: &mut Criterion) {
         m_diag: SVector::<f64, 6>::new(0.1, 0.1, 0.1, 0.001, 1e5, 1e6),
         wind_bound_mps: 1.5,
         limits,
+        envelope: Envelope {
+            path_angle_rad: (-45f64.to_radians(), 45f64.to_radians()),
+            speed_mps: (0.1, 20.0),
+        },
     };
     let reference = Reference {
         state: SVector::<f64, 6>::new(100.0, 200.0, 30.0, deg(10.0), deg(100.0), 13.0),

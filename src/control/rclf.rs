@@ -157,6 +157,47 @@ pub struct LawOutput {
     pub lyapunov: f64,
 }
 
+/// The state limits the law keeps the vehicle in: path angle and speed (Table 4.1's first two
+/// rows). The kinematic model integrates any rate, so without them a strong gust can drive the
+/// path angle through a loop or the speed below zero.
+///
+/// Enforced on the rates as a first-order barrier (a choice, not from the thesis): with
+/// `k =` [`Envelope::BARRIER_RATE_PER_S`], `gamma_dot` is clamped to
+/// `[k (gamma_min - gamma), k (gamma_max - gamma)]` on top of its own limits, and likewise
+/// `V_dot`, so the state approaches a bound at most exponentially and never crosses it (and a
+/// state outside is brought back).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Envelope {
+    pub path_angle_rad: (f64, f64),
+    pub speed_mps: (f64, f64),
+}
+
+impl Envelope {
+    /// `k`, 1/s: within (rate limit / k) of a bound the allowed rate shrinks. 2 /s keeps the
+    /// full 10 deg/s climb rate of Table 4.1 until 5 deg from the path-angle bound, and `k dt`
+    /// stays below 1 (no overshoot) for control periods up to 0.5 s.
+    pub const BARRIER_RATE_PER_S: f64 = 2.0;
+
+    /// From the mission's limits; a planar mission keeps the path angle at 0.
+    pub fn from_limits(limits: &crate::ir::Limits) -> Self {
+        Envelope {
+            path_angle_rad: limits
+                .vertical
+                .map_or((0.0, 0.0), |v| (v.path_angle_rad.min, v.path_angle_rad.max)),
+            speed_mps: (limits.speed_mps.min, limits.speed_mps.max),
+        }
+    }
+
+    /// `u` clamped to `rate` and to the barrier of `bound` at `value`.
+    fn clamp(rate: (f64, f64), bound: (f64, f64), value: f64, u: f64) -> f64 {
+        let k = Self::BARRIER_RATE_PER_S;
+        // lo <= hi whenever rate.0 <= rate.1 and bound.0 <= bound.1.
+        let lo = rate.0.max(k * (bound.0 - value)).min(rate.1);
+        let hi = rate.1.min(k * (bound.1 - value)).max(rate.0);
+        u.clamp(lo, hi)
+    }
+}
+
 /// The kinematic RCLF tracking law (thesis 4.30) with a gain schedule.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KinematicRclf {
@@ -166,6 +207,7 @@ pub struct KinematicRclf {
     /// Bound of the wind the law must reject, m/s (`w_max`).
     pub wind_bound_mps: f64,
     pub limits: RateLimits,
+    pub envelope: Envelope,
 }
 
 impl KinematicRclf {
@@ -195,10 +237,11 @@ impl KinematicRclf {
         };
         let u = reference.rates + SVector::<f64, 3>::new(v.x, v.y, v.z);
         let l = &self.limits;
+        let env = &self.envelope;
         let control = SVector::<f64, 3>::new(
-            u[0].clamp(l.climb_rate_radps.0, l.climb_rate_radps.1),
+            Envelope::clamp(l.climb_rate_radps, env.path_angle_rad, x[3], u[0]),
             u[1].clamp(l.turn_rate_radps.0, l.turn_rate_radps.1),
-            u[2].clamp(l.accel_mps2.0, l.accel_mps2.1),
+            Envelope::clamp(l.accel_mps2, env.speed_mps, x[5], u[2]),
         );
         Some(LawOutput {
             control,

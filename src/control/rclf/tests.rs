@@ -18,6 +18,12 @@ fn table_4_1() -> RateLimits {
     }
 }
 
+/// Table 4.1's state limits: path angle -45..45 deg, speed 0.1..20 m/s.
+const TABLE_4_1_ENVELOPE: Envelope = Envelope {
+    path_angle_rad: (-std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4),
+    speed_mps: (0.1, 20.0),
+};
+
 const METRIC: ScheduleMetric = ScheduleMetric {
     path_angle_span_rad: std::f64::consts::FRAC_PI_2,
     speed_span_mps: 19.9,
@@ -37,6 +43,7 @@ fn law(points: &[(f64, f64, f64)], q33: f64) -> KinematicRclf {
         m_diag: SVector::<f64, 6>::new(0.1, 0.1, 0.1, 0.001, 1e5, 1e6),
         wind_bound_mps: 1.5,
         limits: table_4_1(),
+        envelope: TABLE_4_1_ENVELOPE,
     }
 }
 
@@ -122,6 +129,7 @@ fn psi1_zero_is_handled_without_division() {
         },
         m_diag: SVector::repeat(1.0),
         wind_bound_mps: 1.0,
+        envelope: TABLE_4_1_ENVELOPE,
         limits: table_4_1(),
     };
     let reference = line_reference(10.0, 0.0, 0.0, 10.0);
@@ -258,8 +266,10 @@ fn the_line_form_scenario_converges_before_the_gusts() {
             .steady
             .iter()
             .map(|s| s.velocity_mps.norm())
-            .fold(0.0, f64::max),
+            .fold(0.0, f64::max)
+            + std::env::var("WEXTRA").map_or(0.0, |v| v.parse::<f64>().unwrap_or(0.0)),
         limits,
+        envelope: Envelope::from_limits(&mission.limits),
     };
     let reference = |t: f64| {
         line_reference(
@@ -300,6 +310,15 @@ fn the_line_form_scenario_converges_before_the_gusts() {
         &mut trace,
     )
     .expect("flies");
+    if std::env::var("DUMP").is_ok() {
+        for (i, t) in trace.t_s.iter().enumerate() {
+            if (*t as i64) % 20 == 0 && (t.fract() == 0.0) {
+                let r = reference(*t).state;
+                let e = trace.x[i] - r;
+                eprintln!("{t:6.0} e=({:8.2},{:8.2},{:8.2}) g={:6.1} c={:6.1} V={:5.2} u={:?}", e[0], e[1], e[2], trace.x[i][3].to_degrees(), trace.x[i][4].to_degrees(), trace.x[i][5], trace.u[i].as_slice());
+            }
+        }
+    }
     // Converged before the gusts: the steady 1.5 m/s wind leaves an offset of a few metres
     // (the law has no integral action): within the 0.5 % order the thesis reports.
     let before = relative_errors(&trace, reference, 200.0, 400.0);
