@@ -2,7 +2,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use missionc::control::rclf::{
-    kinematic_schedule, Envelope, KinematicRclf, Reference, ScheduleMetric,
+    kinematic_schedule, Envelope, ErrorFrame, KinematicRclf, Reference, ScheduleMetric,
 };
 use missionc::model::kinematic::RateLimits;
 use nalgebra::{SVector, Vector3};
@@ -43,6 +43,7 @@ fn bench_law(c: &mut Criterion) {
             path_angle_rad: (-45f64.to_radians(), 45f64.to_radians()),
             speed_mps: (0.1, 20.0),
         },
+        frame: ErrorFrame::default(),
     };
     let reference = Reference {
         state: SVector::<f64, 6>::new(100.0, 200.0, 30.0, deg(10.0), deg(100.0), 13.0),
@@ -51,7 +52,13 @@ fn bench_law(c: &mut Criterion) {
     };
     let x = SVector::<f64, 6>::new(101.0, 198.5, 30.4, deg(9.0), deg(103.0), 12.5);
     c.bench_function("kinematic RCLF law, 4-point schedule", |b| {
-        b.iter(|| law.control(black_box(&x), black_box(&reference)))
+        b.iter(|| {
+            law.control(
+                black_box(&x),
+                black_box(&reference),
+                black_box(&Vector3::new(1.0, 1.0, 0.5)),
+            )
+        })
     });
 }
 

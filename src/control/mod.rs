@@ -3,7 +3,9 @@
 //!
 //! - [`riccati`]: the continuous algebraic Riccati equation, solved by the matrix sign function
 //!   of the Hamiltonian and refined by Newton-Kleinman steps.
-//! - [`rclf`]: the pointwise min-norm tracking law of the kinematic vehicle and its gain schedule.
+//! - [`rclf`]: the pointwise min-norm tracking law of the kinematic vehicle and its gain schedule;
+//! - [`synthesis`]: that law built from a mission (operating points, wind bound, limits).
 
 pub mod rclf;
 pub mod riccati;
+pub mod synthesis;

@@ -25,6 +25,13 @@
 //! The thesis stabilises constant references (u_ref = 0, p_ref' along the reference); the
 //! feed-forward `u_ref` and the reference velocity `p_ref'` extend it to curved references.
 //! `psi1 = 0` with `psi0 > 0` means no control direction lowers L: `v = 0` (no division).
+//!
+//! Three more extensions (derived in `docs/control.md`): the known (forecast) wind `W_k` is fed
+//! forward (`V_air + W_k` in psi0, and the reference's gamma, chi, V taken through the air),
+//! `w_max` then bounding only the unknown rest; P may be rotated to the vehicle's heading
+//! ([`ErrorFrame::Heading`], exact for the kinematic linearisation), which adds `dL/d(delta)` to
+//! psi1's heading component; the path angle and speed are kept inside their limits
+//! ([`Envelope`]).
 
 use crate::model::kinematic::RateLimits;
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -151,6 +158,8 @@ pub struct LawOutput {
     /// The saturated control `[gamma_dot, chi_dot, V_dot]`.
     pub control: SVector<f64, 3>,
     pub psi0: f64,
+    /// `phi_v = e' M e`, the decrease rate of L the law asks for.
+    pub phi_v: f64,
     /// Index of the active operating point.
     pub active: usize,
     /// `L = 1/2 e' P e`.
@@ -204,29 +213,75 @@ pub struct KinematicRclf {
     pub schedule: GainSchedule,
     /// Diagonal of M in `phi_v = e' M e` (thesis 4.33).
     pub m_diag: SVector<f64, 6>,
-    /// Bound of the wind the law must reject, m/s (`w_max`).
+    /// Bound of the unknown part of the wind (what the known wind does not say), m/s (`w_max`).
     pub wind_bound_mps: f64,
     pub limits: RateLimits,
     pub envelope: Envelope,
+    pub frame: ErrorFrame,
+}
+
+/// The frame the position error is measured in by L.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ErrorFrame {
+    /// `L = 1/2 e'Pe` with P as solved at the operating point: the thesis's law (4.25, 4.30).
+    Fixed,
+    /// P rotated about the vertical from the operating point's heading to the vehicle's
+    /// (module doc): the default.
+    #[default]
+    Heading,
 }
 
 impl KinematicRclf {
-    /// The control for state `x` tracking `reference`; `None` only for an empty schedule.
-    pub fn control(&self, x: &SVector<f64, 6>, reference: &Reference) -> Option<LawOutput> {
+    /// The control for state `x` tracking `reference`, with `known_wind_mps` the wind the law
+    /// is told (the forecast at the vehicle: fed forward; [`Self::wind_bound_mps`] bounds the
+    /// rest); `None` only for an empty schedule.
+    pub fn control(
+        &self,
+        x: &SVector<f64, 6>,
+        reference: &Reference,
+        known_wind_mps: &Vector3<f64>,
+    ) -> Option<LawOutput> {
         let r = &reference.state;
         let active = self.schedule.active(r[3], r[4], r[5])?;
-        let p = &self.schedule.points[active].p;
+        let point = &self.schedule.points[active];
+        // The reference's path angle, heading and speed through the air: the ones whose ground
+        // velocity is the reference's in the known wind (when that is a real airspeed). Errors
+        // against them vanish where the vehicle flies the reference in that wind.
+        let mut r = *r;
+        let air = reference.ground_velocity_mps - known_wind_mps;
+        let air_speed = air.norm();
+        if air_speed > 1e-3 && known_wind_mps.norm() > 0.0 {
+            r[3] = (air.z / air_speed).clamp(-1.0, 1.0).asin();
+            r[4] = r[4] + wrap_angle(air.y.atan2(air.x) - r[4]);
+            r[5] = air_speed;
+        }
         let mut e = x - r;
         e[4] = wrap_angle(e[4]);
-        let grad = p * e;
+        // The quadratic form: `P` as solved (Fixed), or rotated to the vehicle's heading
+        // (Heading, module doc): `L = 1/2 e~' P e~` with `e~ = T(delta)' e`.
+        let delta = match self.frame {
+            ErrorFrame::Fixed => 0.0,
+            ErrorFrame::Heading => wrap_angle(x[4] - point.heading_rad),
+        };
+        let (sd, cd) = delta.sin_cos();
+        let mut et = e;
+        et[0] = cd * e[0] + sd * e[1];
+        et[1] = -sd * e[0] + cd * e[1];
+        let gt = point.p * et;
+        let mut grad = gt;
+        grad[0] = cd * gt[0] - sd * gt[1];
+        grad[1] = sd * gt[0] + cd * gt[1];
+        // dL/d(delta) = G~x e~y - G~y e~x; delta moves with the vehicle's heading, at u2.
+        let dl_ddelta = gt[0] * et[1] - gt[1] * et[0];
         let g_p = Vector3::new(grad[0], grad[1], grad[2]);
-        let g_u = Vector3::new(grad[3], grad[4], grad[5]);
+        let g_u = Vector3::new(grad[3], grad[4] + dl_ddelta, grad[5]);
         let (sg, cg) = x[3].sin_cos();
         let (sc, cc) = x[4].sin_cos();
         let v_air = Vector3::new(cc * cg, sc * cg, sg) * x[5];
         let phi_v: f64 = (0..6).map(|i| self.m_diag[i] * e[i] * e[i]).sum();
         // Thesis (4.23) with psi0, psi1 of (4.30) extended to a moving reference (module doc).
-        let psi0 = g_p.dot(&(v_air - reference.ground_velocity_mps))
+        let psi0 = g_p.dot(&(v_air + known_wind_mps - reference.ground_velocity_mps))
+            + dl_ddelta * reference.rates[1]
             + self.wind_bound_mps * g_p.norm()
             + phi_v;
         let norm2 = g_u.norm_squared();
@@ -246,8 +301,9 @@ impl KinematicRclf {
         Some(LawOutput {
             control,
             psi0,
+            phi_v,
             active,
-            lyapunov: 0.5 * e.dot(&grad),
+            lyapunov: 0.5 * et.dot(&gt),
         })
     }
 }

@@ -1,5 +1,6 @@
 //! Planning: minimum-time reference trajectories between configurations (thesis 3.3).
 //!
+//! - [`track`]: the reference of a `track` mission as a function of time (thesis 4.4.1);
 //! - [`trajectory`]: what every planner returns (time-stamped state and control samples of the
 //!   kinematic model, thesis 4.24) and the problem it is asked to solve ([`LegProblem`]), with
 //!   the independent checker of limits, boundary configurations and clearance;
@@ -7,6 +8,7 @@
 //! - [`collocation`]: the free-final-time optimal control problem by direct collocation, solved
 //!   by sequential quadratic programming with clarabel.
 
+pub mod track;
 pub mod trajectory;
 
 pub use trajectory::{LegProblem, Sample, Trajectory, Violation};

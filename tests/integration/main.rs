@@ -5,3 +5,4 @@ mod cli;
 mod diagnostics;
 mod examples;
 mod robustness;
+mod tracking;
