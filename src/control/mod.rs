@@ -4,8 +4,10 @@
 //! - [`riccati`]: the continuous algebraic Riccati equation, solved by the matrix sign function
 //!   of the Hamiltonian and refined by Newton-Kleinman steps.
 //! - [`rclf`]: the pointwise min-norm tracking law of the kinematic vehicle and its gain schedule;
-//! - [`synthesis`]: that law built from a mission (operating points, wind bound, limits).
+//! - [`airship`]: the airship's law on its augmented 9-state model (thesis 4.49-4.54);
+//! - [`synthesis`]: the laws built from a mission (operating points, wind bound, limits).
 
+pub mod airship;
 pub mod rclf;
 pub mod riccati;
 pub mod synthesis;

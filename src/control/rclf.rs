@@ -197,8 +197,9 @@ impl Envelope {
         }
     }
 
-    /// `u` clamped to `rate` and to the barrier of `bound` at `value`.
-    fn clamp(rate: (f64, f64), bound: (f64, f64), value: f64, u: f64) -> f64 {
+    /// `u` clamped to `rate` and to the barrier of `bound` at `value` (also used for the
+    /// airship's actuator states).
+    pub(crate) fn clamp(rate: (f64, f64), bound: (f64, f64), value: f64, u: f64) -> f64 {
         let k = Self::BARRIER_RATE_PER_S;
         // lo <= hi whenever rate.0 <= rate.1 and bound.0 <= bound.1.
         let lo = rate.0.max(k * (bound.0 - value)).min(rate.1);
@@ -263,16 +264,11 @@ impl KinematicRclf {
             ErrorFrame::Fixed => 0.0,
             ErrorFrame::Heading => wrap_angle(x[4] - point.heading_rad),
         };
-        let (sd, cd) = delta.sin_cos();
-        let mut et = e;
-        et[0] = cd * e[0] + sd * e[1];
-        et[1] = -sd * e[0] + cd * e[1];
-        let gt = point.p * et;
-        let mut grad = gt;
-        grad[0] = cd * gt[0] - sd * gt[1];
-        grad[1] = sd * gt[0] + cd * gt[1];
-        // dL/d(delta) = G~x e~y - G~y e~x; delta moves with the vehicle's heading, at u2.
-        let dl_ddelta = gt[0] * et[1] - gt[1] * et[0];
+        let HeadingFrame {
+            gradient: grad,
+            dl_ddelta,
+            lyapunov,
+        } = heading_frame(&point.p, &e, delta);
         let g_p = Vector3::new(grad[0], grad[1], grad[2]);
         let g_u = Vector3::new(grad[3], grad[4] + dl_ddelta, grad[5]);
         let (sg, cg) = x[3].sin_cos();
@@ -303,8 +299,37 @@ impl KinematicRclf {
             psi0,
             phi_v,
             active,
-            lyapunov: 0.5 * et.dot(&gt),
+            lyapunov,
         })
+    }
+}
+
+/// `L = 1/2 e~' P e~` with `e~ = T(delta)' e`, T the rotation by `delta` of the (x, y) rows
+/// (indices 0 and 1): its value, its gradient in `e` at fixed delta, and `dL/d(delta)`.
+pub(crate) struct HeadingFrame<const N: usize> {
+    pub gradient: SVector<f64, N>,
+    pub dl_ddelta: f64,
+    pub lyapunov: f64,
+}
+
+pub(crate) fn heading_frame<const N: usize>(
+    p: &SMatrix<f64, N, N>,
+    e: &SVector<f64, N>,
+    delta: f64,
+) -> HeadingFrame<N> {
+    let (sd, cd) = delta.sin_cos();
+    let mut et = *e;
+    et[0] = cd * e[0] + sd * e[1];
+    et[1] = -sd * e[0] + cd * e[1];
+    let gt = p * et;
+    let mut gradient = gt;
+    gradient[0] = cd * gt[0] - sd * gt[1];
+    gradient[1] = sd * gt[0] + cd * gt[1];
+    // d e~ / d delta = (e~y, -e~x) on the rotated rows, so dL/d(delta) = G~x e~y - G~y e~x.
+    HeadingFrame {
+        gradient,
+        dl_ddelta: gt[0] * et[1] - gt[1] * et[0],
+        lyapunov: 0.5 * et.dot(&gt),
     }
 }
 
@@ -329,8 +354,12 @@ pub enum SynthesisError {
     },
     #[error("a control limit is zero ({which}): R = R_scale diag(1/u_max^2) is undefined")]
     ZeroControlLimit { which: &'static str },
-    #[error("Q and M need 6 diagonal entries for the kinematic law, found {found}")]
-    WrongSize { found: usize },
+    #[error("Q and M need {expected} diagonal entries for this law, found {found}")]
+    WrongSize { expected: usize, found: usize },
+    #[error("the airship cannot fly steadily at the operating point: {0}")]
+    Trim(#[from] crate::model::airship::TrimError),
+    #[error("the mission's vehicle is not an airship")]
+    NotAnAirship,
 }
 
 /// P at each operating point from the CARE (thesis 4.26) on the kinematic linearisation (4.29),
@@ -347,6 +376,7 @@ pub fn kinematic_schedule(
     use nalgebra::DMatrix;
     if q_diag.len() != 6 {
         return Err(SynthesisError::WrongSize {
+            expected: 6,
             found: q_diag.len(),
         });
     }

@@ -1562,6 +1562,21 @@ mod tests {
         }
     }
 
+    #[test]
+    fn airship_heavy_for_its_cruise_is_stabilised() {
+        // The airship the controller uses (docs/control.md, airship): sea-level density,
+        // statically heavy by its zero-incidence lift at the 10 m/s cruise, so the trim needs
+        // N ~ 3.2 kN and bank turns it.
+        let ir = table_4_6();
+        let model = Airship::with_aero(&ir, AeroParams::heavy_for_cruise(&ir, 10.0));
+        let [a, b, q, r] = airship_problem(&model);
+        let s = solve_care(&a, &b, &q, &r).unwrap();
+        let rel = verify(&a, &b, &q, &r, &s);
+        assert!(rel < RESIDUAL_TOL, "relative residual {rel:e}");
+        assert!(abscissa(&(&a - &b * &s.k)) < 0.0);
+        println!("heavy airship: diag P {:.4e}", s.p.diagonal().transpose());
+    }
+
     fn not_stabilisable(e: &RiccatiError) -> bool {
         matches!(
             e,

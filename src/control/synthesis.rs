@@ -1,13 +1,18 @@
-//! The kinematic tracking law of a mission: its gain schedule (one Riccati solve per operating
-//! point), the wind bound it rejects, its rate limits and state envelope, all from the IR.
+//! The tracking laws of a mission, from the IR: the kinematic law (its gain schedule, one
+//! Riccati solve per operating point, the wind bound it rejects, its rate limits and state
+//! envelope) and the airship's 9-state law.
 
+use super::airship::AirshipRclf;
 use super::rclf::{
     choose_operating_points, kinematic_schedule, Envelope, ErrorFrame, KinematicRclf,
     ScheduleMetric, SynthesisError,
 };
-use crate::ir::Mission;
+use super::riccati::solve_care;
+use crate::ir::{Mission, VehicleKind};
+use crate::model::airship::{AeroParams, Airship};
 use crate::model::kinematic::RateLimits;
-use nalgebra::SVector;
+use crate::model::{Linearize, WindSample};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
 
 /// Most operating points chosen automatically along a reference.
 pub const AUTO_MAX_POINTS: usize = 8;
@@ -74,6 +79,7 @@ pub fn kinematic_law(
     };
     if control.m_diag.len() != 6 {
         return Err(SynthesisError::WrongSize {
+            expected: 6,
             found: control.m_diag.len(),
         });
     }
@@ -85,6 +91,96 @@ pub fn kinematic_law(
         wind_bound_mps: wind_bound_mps(mission),
         limits,
         envelope: Envelope::from_limits(&mission.limits),
+        frame: ErrorFrame::default(),
+    })
+}
+
+/// The bound of the unknown `[W; W']` the airship law rejects (m/s and m/s^2 stacked): for each
+/// declared gust of peak `g` over `d` seconds, the 1-cos profile's peak velocity `|g|` and
+/// peak rate `pi |g| / d`, stacked; the largest, times the largest Venturi factor, at least
+/// [`MIN_WIND_BOUND_MPS`].
+pub fn airship_wind_bound(mission: &Mission) -> f64 {
+    let gust = mission
+        .wind
+        .gusts
+        .iter()
+        .map(|g| {
+            let peak = g.peak_mps.norm();
+            peak.hypot(std::f64::consts::PI * peak / g.duration_s)
+        })
+        .fold(0.0, f64::max);
+    let venturi = mission
+        .wind
+        .venturi
+        .iter()
+        .map(|v| v.factor)
+        .fold(1.0, f64::max);
+    (gust * venturi).max(MIN_WIND_BOUND_MPS)
+}
+
+/// The airship RCLF law of `mission` (thesis 4.49-4.54) at one operating point: the mission's
+/// first `operating_point`, or `fallback` (gamma, chi, V) when it gives none. The model is the
+/// mission's airship statically heavy by its zero-incidence lift at the operating speed
+/// ([`AeroParams::heavy_for_cruise`]: with neutral buoyancy its heading is uncontrollable at a
+/// wings-level trim, `docs/control.md`), trimmed there in calm air and linearised (4.55-4.60);
+/// `Q = diag(q_diag)` (4.61), `R = R_scale diag(1/u_max^2)` with `u_max` the actuator rate
+/// limits (4.62).
+pub fn airship_law(
+    mission: &Mission,
+    fallback: (f64, f64, f64),
+) -> Result<AirshipRclf, SynthesisError> {
+    let VehicleKind::Airship(ir) = &mission.vehicle.kind else {
+        return Err(SynthesisError::NotAnAirship);
+    };
+    let control = &mission.control;
+    for len in [control.q_diag.len(), control.m_diag.len()] {
+        if len != 9 {
+            return Err(SynthesisError::WrongSize {
+                expected: 9,
+                found: len,
+            });
+        }
+    }
+    let (gamma, chi, v) = control
+        .operating_points
+        .first()
+        .map_or(fallback, |o| (o.path_angle_rad, o.heading_rad, o.speed_mps));
+    let model = Airship::with_aero(ir, AeroParams::heavy_for_cruise(ir, v));
+    let calm = WindSample::calm();
+    let x = model.trim_state(&Vector3::zeros(), gamma, chi, v, &calm)?;
+    let (a, b) = model.jacobians(&x, &SVector::zeros(), &calm);
+    let m = |i: crate::ir::Interval| i.min.abs().max(i.max.abs());
+    let umax = [
+        m(ir.thrust_rate_n_per_s),
+        m(ir.bank_rate_radps),
+        m(ir.attack_rate_radps),
+    ];
+    for (value, which) in umax.iter().zip(["thrust_rate", "bank_rate", "attack_rate"]) {
+        if *value <= 0.0 {
+            return Err(SynthesisError::ZeroControlLimit { which });
+        }
+    }
+    let q = DMatrix::from_diagonal(&DVector::from_column_slice(&control.q_diag));
+    let r = DMatrix::from_fn(3, 3, |i, j| {
+        if i == j {
+            control.r_scale / (umax[i] * umax[i])
+        } else {
+            0.0
+        }
+    });
+    let sol = solve_care(
+        &DMatrix::from_column_slice(9, 9, a.as_slice()),
+        &DMatrix::from_column_slice(9, 3, b.as_slice()),
+        &q,
+        &r,
+    )
+    .map_err(|source| SynthesisError::Riccati { index: 0, source })?;
+    Ok(AirshipRclf {
+        model,
+        p: SMatrix::<f64, 9, 9>::from_column_slice(sol.p.as_slice()),
+        operating_heading_rad: chi,
+        m_diag: SVector::<f64, 9>::from_column_slice(&control.m_diag),
+        wind_bound: airship_wind_bound(mission),
         frame: ErrorFrame::default(),
     })
 }

@@ -100,7 +100,7 @@ pub fn slender_body_lift_slope(fineness: f64) -> f64 {
 }
 
 /// How the buoyancy B is set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Buoyancy {
     /// `B = m g`: the ballonets are trimmed to static equilibrium, the usual operating
     /// assumption of airship flight dynamics (e.g. Khoury & Gillett, *Airship Technology*,
@@ -110,6 +110,13 @@ pub enum Buoyancy {
     Neutral,
     /// `B = rho g volume` (Archimedes, with the density below).
     Archimedes,
+    /// `B = m g - heaviness_n`: ballonets trimmed so that the airship is statically heavy by
+    /// `heaviness_n`, carried in cruise by aerodynamic lift (airships usually fly slightly
+    /// heavy, Khoury & Gillett ch. 3). [`AeroParams::heavy_for_cruise`] sets it to the hull's
+    /// zero-incidence lift at a cruise speed, so that the airship trims near alpha = 0 there;
+    /// unlike [`Buoyancy::Neutral`], the trim then needs a normal force, which bank turns into
+    /// a turn rate: the heading is controllable (see `docs/control.md`, airship).
+    Heavy { heaviness_n: f64 },
 }
 
 /// Aerodynamic and atmospheric constants the mission does not give (the thesis's chapter 2,
@@ -137,6 +144,25 @@ impl Default for AeroParams {
             buoyancy: Buoyancy::Neutral,
             lift_slope_per_rad: slope,
             induced_drag_factor: 0.5 / slope,
+        }
+    }
+}
+
+impl AeroParams {
+    /// The default constants with [`Buoyancy::Heavy`] by the zero-incidence lift
+    /// `1/2 rho V^2 S CL0` of `airship` at `cruise_speed_mps` (S = volume^(2/3)).
+    pub fn heavy_for_cruise(airship: &ir::Airship, cruise_speed_mps: f64) -> Self {
+        let base = AeroParams::default();
+        let area = airship.volume_m3.powf(2.0 / 3.0);
+        let lift = 0.5
+            * base.air_density_kg_m3
+            * cruise_speed_mps
+            * cruise_speed_mps
+            * area
+            * airship.lift_coefficient;
+        AeroParams {
+            buoyancy: Buoyancy::Heavy { heaviness_n: lift },
+            ..base
         }
     }
 }
@@ -252,6 +278,7 @@ impl Airship {
             Buoyancy::Neutral => m * G0,
             // Archimedes: B = rho g volume.
             Buoyancy::Archimedes => rho * G0 * vol,
+            Buoyancy::Heavy { heaviness_n } => m * G0 - heaviness_n,
         };
         let weight = m * G0;
         Airship {
@@ -369,6 +396,20 @@ impl Airship {
         v: f64,
         wind: &WindSample,
     ) -> Result<(f64, f64, f64), TrimError> {
+        self.trim_rates(gamma, chi, v, &Vector3::zeros(), wind)
+    }
+
+    /// Like [`Airship::trim`], for a manoeuvre at constant rates `(gamma', chi', V')` (e.g. a
+    /// steady turn at `chi'`): the actuator states that give those rates, the same equations
+    /// with `(m+m33) V gamma'`, `(m+m22) V cos(gamma) chi'` and `(m+m11) V'` on the left.
+    pub fn trim_rates(
+        &self,
+        gamma: f64,
+        chi: f64,
+        v: f64,
+        rates: &Vector3<f64>,
+        wind: &WindSample,
+    ) -> Result<(f64, f64, f64), TrimError> {
         if !(v.is_finite()
             && v > 0.0
             && gamma.is_finite()
@@ -386,9 +427,9 @@ impl Airship {
         let m = self.mass_kg;
         let db = self.excess_buoyancy_n;
         // Forces the aerodynamics and thrust must supply (thesis 4.47 with zero left side).
-        let f_g = m * w_g - db * cg; // N cos sigma
-        let f_c = m * w_c; // N sin sigma
-        let f_v = m * w_v - db * sg; // T cos alpha - D
+        let f_g = rates.x * v / self.inv_m33 + m * w_g - db * cg; // N cos sigma
+        let f_c = rates.y * v * cg / self.inv_m22 + m * w_c; // N sin sigma
+        let f_v = rates.z / self.inv_m11 + m * w_v - db * sg; // T cos alpha - D
         let h = f_g.hypot(f_c);
         let (n, sigma) = if h > 0.0 {
             let s = if f_g < 0.0 { -1.0 } else { 1.0 };
@@ -1083,6 +1124,27 @@ mod tests {
             x[ATTACK].to_degrees()
         );
         assert!(x[BANK].abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_heavy_airship_trims_near_zero_attack_and_turns_by_bank() {
+        // Heavy by its zero-incidence lift at 10 m/s: at the thesis point the trim needs the
+        // lift of alpha ~ 0 (slightly below: cos(5 deg) of the heaviness, and T sin(alpha)).
+        let ir = table_4_6();
+        let a = Airship::with_aero(&ir, AeroParams::heavy_for_cruise(&ir, 10.0));
+        let (x, r) = residual(&a, deg(5.0), deg(45.0), 10.0, &WindSample::calm());
+        assert!(r.amax() < TRIM_TOL, "residual {r:?}");
+        assert!(x[ATTACK].abs() < deg(1.0), "alpha = {}", x[ATTACK].to_degrees());
+        // A steady turn: the rates asked for are the rates obtained, with bank toward the turn.
+        let rates = Vector3::new(0.0, 0.004, 0.0);
+        let (t, sigma, alpha) = a
+            .trim_rates(deg(5.0), deg(45.0), 10.0, &rates, &WindSample::calm())
+            .expect("a gentle turn trims");
+        let x = State::from([0.0, 0.0, 0.0, deg(5.0), deg(45.0), 10.0, t, sigma, alpha]);
+        let d = a.derivative(&x, &Control::zeros(), &WindSample::calm());
+        let got = Vector3::new(d[GAMMA], d[CHI], d[SPEED]);
+        assert!((got - rates).amax() < 1e-12, "{got} vs {rates}");
+        assert!(sigma > 0.0);
     }
 
     #[test]

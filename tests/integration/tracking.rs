@@ -185,3 +185,154 @@ fn curved_form_scenario() {
         assert!(e < bound, "{axis}: {}", percent(after));
     }
 }
+
+/// The four segments of thesis 4.5.1 through the way-configurations of Table 4.4 (the
+/// waypoints of `missions/airship.mission`): between two configurations with the same heading a
+/// straight line, otherwise one circular arc turning the heading (the thesis's left climbing
+/// turn to q1 and right turn to q3; Table 4.4's chords bisect the heading changes to 0.4 deg, so
+/// one arc fits), each at the constant path angle that makes its altitude change.
+fn airship_track(m: &Mission) -> missionc::ir::Track {
+    use missionc::ir::{SegmentKind, TrackSegment};
+    use missionc::span::Span;
+    let Task::Waypoints(points) = &m.task else {
+        panic!("a waypoint mission")
+    };
+    let mut from = m.base.config;
+    let mut segments = Vec::new();
+    for p in points {
+        let to = p.config;
+        let d = to.position_m - from.position_m;
+        let chord = d.xy().norm();
+        let turn = missionc::control::rclf::wrap_angle(to.heading_rad - from.heading_rad);
+        let (kind, horizontal) = if turn.abs() < 1e-9 {
+            (SegmentKind::Line, chord)
+        } else {
+            let bisector = from.heading_rad + 0.5 * turn;
+            let off = missionc::control::rclf::wrap_angle(d.y.atan2(d.x) - bisector);
+            assert!(
+                off.abs() < 0.5f64.to_radians(),
+                "chord off the bisector by {off}"
+            );
+            let radius = chord / (2.0 * (0.5 * turn).abs().sin());
+            (SegmentKind::Turn, radius * turn.abs())
+        };
+        let gamma = d.z.atan2(horizontal);
+        segments.push(TrackSegment {
+            kind,
+            path_angle_rad: gamma,
+            heading_start_rad: from.heading_rad,
+            heading_end_rad: from.heading_rad + turn,
+            speed_mps: from.speed_mps,
+            duration_s: horizontal / (from.speed_mps * gamma.cos()),
+            span: Span::default(),
+        });
+        from = to;
+    }
+    missionc::ir::Track {
+        initial: m.base.config,
+        initial_span: Span::default(),
+        initial_spans: Default::default(),
+        segments,
+    }
+}
+
+#[test]
+fn airship_scenario() {
+    use missionc::control::airship::AirshipReference;
+    use missionc::control::synthesis::airship_law;
+    use missionc::model::airship::State;
+    use missionc::model::WindSample;
+    let m = mission(include_str!("../../missions/airship.mission"));
+    let track = airship_track(&m);
+    let reference = TrackReference::new(&track);
+    let law = airship_law(&m, (0.0, 0.0, 10.0)).expect("the heavy airship is stabilisable");
+    let model = law.model;
+    let calm = WindSample::calm();
+    // The 9-state reference: the track's (position, gamma, chi, V) and the actuator states that
+    // fly it (a trim at its rates: the steady turn's bank on the arcs).
+    let airship_reference = |t: f64| {
+        let r = reference.at(t);
+        let s = r.state;
+        let rates = Vector3::new(r.rates[0], r.rates[1], r.rates[2]);
+        let (thrust, bank, attack) = model
+            .trim_rates(s[3], s[4], s[5], &rates, &calm)
+            .expect("the reference is flyable");
+        let state = State::from([s[0], s[1], s[2], s[3], s[4], s[5], thrust, bank, attack]);
+        let v = r.ground_velocity_mps;
+        let rate = State::from([v.x, v.y, v.z, rates.x, rates.y, rates.z, 0.0, 0.0, 0.0]);
+        AirshipReference { state, rate }
+    };
+    let q0 = m.base.config;
+    let x0 = model
+        .trim_state(
+            &q0.position_m,
+            q0.path_angle_rad,
+            q0.heading_rad,
+            q0.speed_mps,
+            &calm,
+        )
+        .expect("q0 trims");
+    let settings = Settings {
+        start_s: 0.0,
+        end_s: reference.duration_s(),
+        control_period_s: 0.05,
+        output_period_s: 0.5,
+        method: Method::Rk4 { step_s: 0.05 },
+    };
+    let field = WindField::new(&m.wind);
+    let mut trace = Trace::for_run(&settings);
+    simulate(
+        &model,
+        &x0,
+        &settings,
+        |t: f64, x: &State| {
+            let known = field.forecast_sample(t, &Vector3::new(x[0], x[1], x[2]));
+            law.control(x, &airship_reference(t), &known).control
+        },
+        |t, p| field.truth_sample(t, p),
+        &mut trace,
+    )
+    .expect("the flight completes");
+    // Position error over the flight, and per segment.
+    let starts: Vec<f64> = reference.segment_starts_s().collect();
+    let mut worst = [0.0f64; 4];
+    let mut worst_any = 0.0f64;
+    for (t, x) in trace.t_s.iter().zip(&trace.x) {
+        let r = reference.at(*t).state;
+        let e = (Vector3::new(x[0], x[1], x[2]) - Vector3::new(r[0], r[1], r[2])).norm();
+        let k = starts.partition_point(|s| s <= t).saturating_sub(1).min(3);
+        worst[k] = worst[k].max(e);
+        worst_any = worst_any.max(e);
+        assert!(x.iter().all(|v| v.is_finite()));
+    }
+    // The way-configurations are passed: nearest approach to each.
+    let Task::Waypoints(points) = &m.task else {
+        unreachable!()
+    };
+    let nearest: Vec<f64> = points
+        .iter()
+        .map(|p| {
+            trace
+                .x
+                .iter()
+                .map(|x| (Vector3::new(x[0], x[1], x[2]) - p.config.position_m).norm())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    eprintln!(
+        "airship: largest position error {worst_any:.2} m (per segment {:.2?} m); nearest \
+         approach to q1, q2, q3, qf {:.2?} m; {:.0} s",
+        worst,
+        nearest,
+        reference.duration_s()
+    );
+    // Segments 1-3 (through G1, 7 m/s at 330 s) within 100 m of the reference. On segment 4,
+    // G2 (12.2 m/s at 800 s) is stronger than the 10 m/s airship, whose thrust, bank and attack
+    // move at 50 N/s, 5 deg/s and 2 deg/s: it is blown ahead by ~500 m and catches up before qf
+    // (the Fixed frame, the thesis's, loses it: ~5 km behind at the end).
+    for (k, e) in worst.iter().enumerate() {
+        let bound = if k < 3 { 100.0 } else { 1000.0 };
+        assert!(*e < bound, "segment {}: {e} m", k + 1);
+    }
+    assert!(nearest.iter().all(|d| *d < 20.0), "{nearest:?}");
+}
