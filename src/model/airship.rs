@@ -1134,7 +1134,11 @@ mod tests {
         let a = Airship::with_aero(&ir, AeroParams::heavy_for_cruise(&ir, 10.0));
         let (x, r) = residual(&a, deg(5.0), deg(45.0), 10.0, &WindSample::calm());
         assert!(r.amax() < TRIM_TOL, "residual {r:?}");
-        assert!(x[ATTACK].abs() < deg(1.0), "alpha = {}", x[ATTACK].to_degrees());
+        assert!(
+            x[ATTACK].abs() < deg(1.0),
+            "alpha = {}",
+            x[ATTACK].to_degrees()
+        );
         // A steady turn: the rates asked for are the rates obtained, with bank toward the turn.
         let rates = Vector3::new(0.0, 0.004, 0.0);
         let (t, sigma, alpha) = a

@@ -88,11 +88,18 @@ fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
         let lim = law.model.limits();
         assert!(out.control[0].abs() < lim.thrust_rate_n_per_s.max);
         assert!(out.control[1].abs() < lim.bank_rate_radps.max);
-        assert!(out.control[2].abs() < lim.attack_rate_radps.max, "{}", out.control);
+        assert!(
+            out.control[2].abs() < lim.attack_rate_radps.max,
+            "{}",
+            out.control
+        );
         let cases: [(Vector3<f64>, Vector3<f64>); 3] = [
             (Vector3::zeros(), Vector3::zeros()),
             (Vector3::new(0.006, 0.0, 0.0), Vector3::new(0.0, 0.0, 0.005)),
-            (Vector3::new(0.0, -0.005, 0.003), Vector3::new(0.004, 0.003, 0.0)),
+            (
+                Vector3::new(0.0, -0.005, 0.003),
+                Vector3::new(0.004, 0.003, 0.0),
+            ),
         ];
         for (w, wr) in cases {
             assert!((w.norm_squared() + wr.norm_squared()).sqrt() <= law.wind_bound);
