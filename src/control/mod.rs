@@ -4,6 +4,8 @@
 //! - [`riccati`]: the continuous algebraic Riccati equation, solved by the matrix sign function
 //!   of the Hamiltonian and refined by Newton-Kleinman steps.
 //! - [`rclf`]: the pointwise min-norm tracking law of the kinematic vehicle and its gain schedule.
+//! - [`autopilot`]: the quadrotor's nested-saturation autopilot, fed by a kinematic reference.
 
+pub mod autopilot;
 pub mod rclf;
 pub mod riccati;
