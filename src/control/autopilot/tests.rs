@@ -470,13 +470,143 @@ fn it_tracks_a_kinematic_line_in_steady_wind_and_a_gust() {
         model.rotor_thrust_n.max
     );
     // Steady: the drag compensation cancels the known wind's drag exactly and the reference
-    // has constant velocity; what is left of the initial tilt transient after 15 s decays as
-    // (1 + omega t) e^(-omega t): 5 cm is generous.
-    assert!(steady < 0.05, "steady error {steady} m");
+    // has constant velocity, so only the initial tilt transient (0.12 m at most) is left; after
+    // 15 s its slowest mode (-0.625 rad/s) has decayed by e^(-0.625 * 10) ~ 2e-3 (2e-4 m).
+    // 1 cm; without the compensation the offset would be d_h |v_a| / (m omega_h^2) ~ 1.4 m.
+    assert!(steady < 0.01, "steady error {steady} m");
     // Gust: the drag compensation uses the known wind, so the gust g is an unknown force
     // D g / m of at most d_h |g| / m = 0.3 * 3 = 0.9 m/s^2. The linearised position loop is
     // 1 / (s + omega_h)^2, whose impulse response t e^(-omega_h t) is non-negative with
     // integral 1 / omega_h^2, so |e| <= 0.9 / 0.64 = 1.41 m; 1.5 m allows for the cascade's
     // lag.
     assert!(gust < 1.5, "error in the gust {gust} m");
+}
+
+#[test]
+fn fed_by_the_kinematic_rclf_law_it_follows_the_virtual_vehicle() {
+    // The whole chain on `missions/viaduct-pier.mission` (its limits, its `control rclf`
+    // weights, its wind with the 1-cosine downdraft G1 at 400-460 s): a straight reference
+    // line, east at 2 m/s over the ground, 20 m south of the deck; the kinematic vehicle
+    // (thesis 4.24), started 3 m off the line, is flown by the RCLF law (thesis 4.30) in the
+    // forecast wind; its state and rates are the autopilot's reference.
+    use crate::control::rclf::{
+        kinematic_schedule, Envelope, KinematicRclf, Reference, ScheduleMetric,
+    };
+    use crate::model::kinematic::{Kinematic, RateLimits};
+    let mission = crate::check_source(include_str!("../../../missions/viaduct-pier.mission"))
+        .mission
+        .expect("checks clean");
+    let model = pier_quad();
+    let ap = QuadrotorAutopilot::with_defaults(&model).expect("builds");
+    let limits = RateLimits::from_limits(&mission.limits);
+    let envelope = Envelope::from_limits(&mission.limits);
+    let field = WindField::new(&mission.wind);
+    let (t0, t1) = (370.0, 480.0);
+    let w = field.steady_at(t0); // 0.5 m/s east, outside the Venturi box
+    let ground = Vector3::new(2.0, 0.0, 0.0);
+    let (v_air, p0) = ((ground - w).norm(), Vector3::new(0.0, -20.0, 9.0));
+    let c = &mission.control;
+    let schedule = kinematic_schedule(
+        &[(0.0, 0.0, v_air)],
+        &c.q_diag,
+        c.r_scale,
+        &limits,
+        ScheduleMetric {
+            path_angle_span_rad: envelope.path_angle_rad.1 - envelope.path_angle_rad.0,
+            speed_span_mps: envelope.speed_mps.1 - envelope.speed_mps.0,
+        },
+    )
+    .expect("stabilisable");
+    let rclf = KinematicRclf {
+        schedule,
+        m_diag: SVector::<f64, 6>::from_column_slice(&c.m_diag),
+        wind_bound_mps: 1.0,
+        limits,
+        envelope,
+    };
+    let line = |t: f64| {
+        let p = p0 + ground * (t - t0);
+        Reference {
+            state: SVector::<f64, 6>::new(p.x, p.y, p.z, 0.0, 0.0, v_air),
+            rates: SVector::zeros(),
+            ground_velocity_mps: ground,
+        }
+    };
+    let kinematic = Kinematic { limits };
+    let calm_known = WindSample::steady(w);
+    // The virtual vehicle, advanced by one RK4 step per control period (ZOH on its control).
+    let mut xk = SVector::<f64, 6>::new(p0.x, p0.y + 3.0, p0.z - 1.0, 0.0, 0.3, v_air);
+    let mut uk = SVector::<f64, 3>::zeros();
+    let mut last_t = t0;
+    let mut virtual_track: Vec<(f64, Vector3<f64>)> = Vec::new();
+    let mut s = settings(t1);
+    s.start_s = t0;
+    let mut x0 = Quadrotor::hover_state(Vector3::new(xk[0], xk[1], xk[2]), 0.3);
+    x0.fixed_rows_mut::<3>(3)
+        .copy_from(&QuadReference::from_kinematic(&xk, &uk, Some(w)).velocity_mps);
+    let mut trace = Trace::for_run(&s);
+    simulate(
+        &model,
+        &x0,
+        &s,
+        |t, x| {
+            let h = t - last_t;
+            if h > 0.0 {
+                let f = |x: &SVector<f64, 6>| kinematic.derivative(x, &uk, &calm_known);
+                let k1 = f(&xk);
+                let k2 = f(&(xk + k1 * (h / 2.0)));
+                let k3 = f(&(xk + k2 * (h / 2.0)));
+                let k4 = f(&(xk + k3 * h));
+                xk += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+                last_t = t;
+            }
+            uk = rclf
+                .control(&xk, &line(t))
+                .map_or(SVector::zeros(), |o| o.control);
+            virtual_track.push((t, Vector3::new(xk[0], xk[1], xk[2])));
+            ap.control(x, &QuadReference::from_kinematic(&xk, &uk, Some(w)))
+        },
+        |t, p| field.truth_sample(t, p),
+        &mut trace,
+    )
+    .expect("flies");
+    // Autopilot error: quad vs the virtual vehicle, at the control instants the trace shares.
+    let quad_at = |t: f64| {
+        let i = ((t - t0) / s.output_period_s).round() as usize;
+        let x = trace.x[i.min(trace.len() - 1)];
+        Vector3::new(x[0], x[1], x[2])
+    };
+    let follow = |from: f64, to: f64| {
+        virtual_track
+            .iter()
+            .step_by(5)
+            .filter(|(t, _)| (from..=to).contains(t))
+            .map(|(t, p)| (quad_at(*t) - p).norm())
+            .fold(0.0, f64::max)
+    };
+    let to_line = |from: f64, to: f64| {
+        (0..trace.len())
+            .filter(|&i| (from..=to).contains(&trace.t_s[i]))
+            .map(|i| {
+                let x = trace.x[i];
+                let r = line(trace.t_s[i]).state;
+                (Vector3::new(x[0] - r[0], x[1] - r[1], x[2] - r[2])).norm()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (follow_calm, follow_gust) = (follow(t0, 400.0), follow(400.0, t1));
+    eprintln!(
+        "RCLF-fed autopilot on viaduct-pier: quad to virtual vehicle {follow_calm:.3} m before \
+         the gust, {follow_gust:.3} m with it; quad to the line {:.2} m (370-400 s), {:.3} m \
+         (400-480 s)",
+        to_line(t0, 400.0),
+        to_line(400.0, t1)
+    );
+    // Before the gust the wind is the forecast: the reference is dynamically consistent (its
+    // acceleration is fed forward) and the drag is compensated, so the autopilot only lags the
+    // virtual vehicle's manoeuvres (turn-rate steps of the RCLF law): 0.3 m. In the gust
+    // (2 m/s down, unknown) the disturbance is d_v |g| / m = 0.1 * 2 = 0.2 m/s^2 through the
+    // vertical loop, 1 / omega_z^2 = 1 s^2: at most 0.2 m more; 0.5 m in all.
+    assert!(follow_calm < 0.3, "{follow_calm} m");
+    assert!(follow_gust < 0.5, "{follow_gust} m");
 }
