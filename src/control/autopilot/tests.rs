@@ -610,3 +610,43 @@ fn fed_by_the_kinematic_rclf_law_it_follows_the_virtual_vehicle() {
     assert!(follow_calm < 0.3, "{follow_calm} m");
     assert!(follow_gust < 0.5, "{follow_gust} m");
 }
+
+#[test]
+fn the_kinematic_reference_has_consistent_velocity_and_acceleration() {
+    use crate::control::rclf::Reference;
+    // A climbing, turning, accelerating kinematic state: a_r must be d/dt of V_air along the
+    // rates. Central difference with h = 1e-5 on O(1) smooth functions: truncation ~h^2, and
+    // rounding ~1e-16 / h = 1e-11; 1e-8 bounds both.
+    let state = SVector::<f64, 6>::new(1.0, 2.0, 3.0, 0.2, -2.5, 3.5);
+    let rates = SVector::<f64, 3>::new(0.1, -0.3, 0.5);
+    let wind = Vector3::new(1.0, -0.5, 0.2);
+    let r = QuadReference::from_kinematic(&state, &rates, Some(wind));
+    let h = 1e-5;
+    let at = |s: f64| {
+        let mut x = state;
+        for k in 0..3 {
+            x[3 + k] += s * rates[k];
+        }
+        QuadReference::from_kinematic(&x, &rates, Some(wind)).velocity_mps
+    };
+    let derivative = (at(h) - at(-h)) / (2.0 * h);
+    assert!(
+        (derivative - r.acceleration_mps2).amax() < 1e-8,
+        "{derivative} vs {r:?}"
+    );
+    // Ground velocity V (cos chi cos gamma, sin chi cos gamma, sin gamma) + w, yaw chi.
+    let (g, c, v) = (0.2f64, -2.5f64, 3.5);
+    let expected = Vector3::new(c.cos() * g.cos(), c.sin() * g.cos(), g.sin()) * v + wind;
+    assert!((r.velocity_mps - expected).amax() < 1e-15);
+    assert!((r.yaw_rad - c).abs() < 1e-15 && (r.known_wind_mps - wind).amax() < 1e-15);
+    // From the RCLF reference: its ground velocity as given, the same acceleration.
+    let rclf = Reference {
+        state,
+        rates,
+        ground_velocity_mps: expected,
+    };
+    let q = QuadReference::from_rclf(&rclf, Some(wind));
+    assert!((q.velocity_mps - expected).amax() < 1e-15);
+    assert!((q.acceleration_mps2 - r.acceleration_mps2).amax() < 1e-15);
+    assert!((q.with_yaw(0.7).yaw_rad - 0.7).abs() < 1e-15);
+}
