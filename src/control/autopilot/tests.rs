@@ -475,10 +475,11 @@ fn it_tracks_a_kinematic_line_in_steady_wind_and_a_gust() {
     // 1 cm; without the compensation the offset would be d_h |v_a| / (m omega_h^2) ~ 1.4 m.
     assert!(steady < 0.01, "steady error {steady} m");
     // Gust: the drag compensation uses the known wind, so the gust g is an unknown force
-    // D g / m of at most d_h |g| / m = 0.3 * 3 = 0.9 m/s^2. The linearised position loop is
-    // 1 / (s + omega_h)^2, whose impulse response t e^(-omega_h t) is non-negative with
-    // integral 1 / omega_h^2, so |e| <= 0.9 / 0.64 = 1.41 m; 1.5 m allows for the cascade's
-    // lag.
+    // D g / m of at most d_h |g| / m = 0.3 * 3 = 0.9 m/s^2. From a force to the position
+    // error the linearised cascade is (s + omega_a)^2 / (the quartic of the poles test), whose
+    // impulse response is non-negative (checked numerically; like t e^(-omega_h t) without the
+    // attitude lag), so its L1 norm is its DC gain 1 / omega_h^2 and |e| <= 0.9 / 0.64 =
+    // 1.41 m; 1.5 m leaves room for the nonlinear terms (tilt, drag direction).
     assert!(gust < 1.5, "error in the gust {gust} m");
 }
 
