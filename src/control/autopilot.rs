@@ -25,7 +25,8 @@
 //! reference (p_r, v_r, a_r, psi_r, known wind w)
 //!   -> horizontal loop (x, y): a_h = a_r,h - sigma_2(k_v e_v + sigma_1(k_p e_p))   (2-D, radial)
 //!   -> vertical loop (z):      a_z = a_r,z - sigma_2(k_v e_vz + sigma_1(k_p e_z))
-//!   -> f = a + g e3 + D (v - w) / m   (drag compensation, known wind w, D = R diag(d_h, d_h, d_v) R^T)
+//!   -> f = a + g e3 + D (v - w) / m          (drag compensation for the known wind w,
+//!                                               D = R diag(d_h, d_h, d_v) R^T)
 //!   -> tilt limit, desired roll/pitch from the direction of f (yaw-rotated), thrust
 //!      T = m f_z / (cos phi cos theta)                                                 [CDL04]
 //!   -> attitude loops (roll, pitch, yaw): tau = J (-sigma_2(k_v omega + sigma_1(k_p e_eta)))
