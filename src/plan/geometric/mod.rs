@@ -1,0 +1,312 @@
+//! The fast sub-optimal minimum-time generator (thesis 3.3, Algorithm 3.1 with Appendices A-C):
+//! spirals at the largest turn rate while the speed ramps, joined by a common tangent flown with
+//! Appendix B's speed profile, the fastest of every combination kept; beyond the thesis,
+//! too-close configurations, 3D legs, constant wind and obstacle detours. The construction and
+//! its equations: `docs/planning.md`, section "Fast generator".
+//!
+//! - [`turn`]: Appendix A (direction of turn) and the spirals (3.78);
+//! - [`straight`]: Appendix B;
+//! - [`tangent`]: Algorithm 3.1, the common tangent and the windings;
+//! - [`close`]: configurations too close for the construction;
+//! - [`vertical`]: the path angle along the path (3D);
+//! - [`wind`]: the virtual target moving against the wind;
+//! - [`obstacle`]: clearance check and detour;
+//! - [`timeline`]: evaluating and sampling a leg.
+//!
+//! Entry points: [`plan`] (samples) and [`leg_time`] (duration only, allocation-free, for the
+//! travel-time matrix); both build the same leg.
+
+pub mod close;
+pub mod obstacle;
+pub mod path;
+pub mod straight;
+pub mod tangent;
+pub mod timeline;
+pub mod turn;
+pub mod vertical;
+pub mod wind;
+
+#[cfg(test)]
+mod tests;
+
+use crate::ir::{Configuration, Limits};
+use crate::plan::{LegProblem, Trajectory};
+use miette::Diagnostic;
+use tangent::Search;
+use thiserror::Error;
+use timeline::Leg;
+
+/// Why the generator gives no trajectory.
+#[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
+pub enum GeometricError {
+    #[error("the limits do not allow the construction: {what}")]
+    #[diagnostic(
+        code(plan::geometric::unsupported_limits),
+        help("the fast generator needs turns both ways and both acceleration and deceleration")
+    )]
+    UnsupportedLimits { what: &'static str },
+    #[error("the {end} configuration is outside the limits: {what}")]
+    #[diagnostic(code(plan::geometric::configuration_out_of_limits))]
+    ConfigurationOutOfLimits {
+        end: &'static str,
+        what: &'static str,
+    },
+    #[error(
+        "the wind ({wind_mps} m/s) is not below the minimum airspeed margin of the construction"
+    )]
+    #[diagnostic(
+        code(plan::geometric::wind_too_strong),
+        help("the virtual-target iteration needs the wind below the maximum airspeed")
+    )]
+    WindTooStrong { wind_mps: f64 },
+    #[error(
+        "the arrival-time iteration against the wind did not converge (residual {residual_m} m)"
+    )]
+    #[diagnostic(code(plan::geometric::wind_no_convergence))]
+    WindNoConvergence { residual_m: f64 },
+    #[error("an altitude change of {dz_m} m is out of reach of the construction")]
+    #[diagnostic(code(plan::geometric::altitude_unreachable))]
+    AltitudeUnreachable { dz_m: f64 },
+    #[error("no spiral-tangent-spiral construction joins the configurations")]
+    #[diagnostic(code(plan::geometric::no_construction))]
+    NoConstruction,
+    #[error("obstacle `{obstacle}` blocks the leg and no detour keeps the clearance")]
+    #[diagnostic(
+        code(plan::geometric::path_blocked),
+        help("the collocation planner (`trajectory optimal`) handles obstacles optimally")
+    )]
+    PathBlocked { obstacle: String },
+}
+
+/// The limits as the construction uses them (symbols of `turn` and `straight`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Envelope {
+    pub speed_min_mps: f64,
+    pub speed_max_mps: f64,
+    /// a+ > 0 and a- < 0.
+    pub accel_up_mps2: f64,
+    pub accel_down_mps2: f64,
+    /// Left (> 0) and right (< 0) turn rates used on every turn.
+    pub turn_left_radps: f64,
+    pub turn_right_radps: f64,
+}
+
+impl Envelope {
+    pub fn from_limits(l: &Limits) -> Result<Self, GeometricError> {
+        let e = Envelope {
+            speed_min_mps: l.speed_mps.min,
+            speed_max_mps: l.speed_mps.max,
+            accel_up_mps2: l.accel_mps2.max,
+            accel_down_mps2: l.accel_mps2.min,
+            turn_left_radps: l.turn_rate_radps.max,
+            turn_right_radps: l.turn_rate_radps.min,
+        };
+        let what = if !(e.speed_min_mps > 0.0 && e.speed_max_mps >= e.speed_min_mps)
+            || !e.speed_max_mps.is_finite()
+        {
+            Some("speed must be a positive range")
+        } else if !(e.accel_up_mps2 > 0.0 && e.accel_down_mps2 < 0.0)
+            || !(e.accel_up_mps2.is_finite() && e.accel_down_mps2.is_finite())
+        {
+            Some("accel must contain 0 strictly")
+        } else if !(e.turn_left_radps > 0.0 && e.turn_right_radps < 0.0)
+            || !(e.turn_left_radps.is_finite() && e.turn_right_radps.is_finite())
+        {
+            Some("turn_rate must contain 0 strictly")
+        } else {
+            None
+        };
+        match what {
+            Some(what) => Err(GeometricError::UnsupportedLimits { what }),
+            None => Ok(e),
+        }
+    }
+}
+
+/// Settings of the generator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Largest time between samples (planar time), s.
+    pub sample_step_s: f64,
+    pub search: Search,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            sample_step_s: 0.1,
+            search: Search::default(),
+        }
+    }
+}
+
+/// The fast trajectory of a leg with the default options.
+pub fn plan(problem: &LegProblem) -> Result<Trajectory, GeometricError> {
+    plan_with(problem, &Options::default())
+}
+
+/// The fast trajectory of a leg: samples every `sample_step_s` and at every switch of the
+/// controls, from `problem.from` at t = 0 to `problem.to`.
+pub fn plan_with(problem: &LegProblem, options: &Options) -> Result<Trajectory, GeometricError> {
+    let route = obstacle::route(problem, options)?;
+    let step = if options.sample_step_s > 0.0 {
+        options.sample_step_s
+    } else {
+        Options::default().sample_step_s
+    };
+    let mut samples = Vec::new();
+    let mut offset = 0.0;
+    for leg in route.legs() {
+        let first = samples.len();
+        leg.samples(step, offset, &mut samples);
+        if first > 0 && samples.len() > first {
+            samples.remove(first);
+        }
+        offset = samples.last().map_or(0.0, |s| s.t_s);
+    }
+    if samples.len() == 1 {
+        // A zero-length leg (start = target): a second sample 1 ns later keeps the trajectory
+        // well-formed (the vehicle drifts at most V_max * 1e-9 m).
+        if let Some(mut s) = samples.first().copied() {
+            s.t_s += 1e-9;
+            samples.push(s);
+        }
+    }
+    Ok(Trajectory { samples })
+}
+
+/// The duration of [`plan`]'s trajectory without sampling it: no allocation.
+pub fn leg_time(problem: &LegProblem) -> Result<f64, GeometricError> {
+    leg_time_with(problem, &Options::default())
+}
+
+pub fn leg_time_with(problem: &LegProblem, options: &Options) -> Result<f64, GeometricError> {
+    Ok(obstacle::route(problem, options)?.duration_s())
+}
+
+/// The leg between two configurations (ground frame) in the problem's limits and wind,
+/// ignoring obstacles.
+pub(crate) fn free_leg(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+) -> Result<Leg, GeometricError> {
+    let env = Envelope::from_limits(problem.limits)?;
+    for (end, c) in [("start", from), ("target", to)] {
+        check_configuration(problem.limits, end, c)?;
+    }
+    wind::solve(problem, &env, from, to, options)
+}
+
+fn check_configuration(
+    l: &Limits,
+    end: &'static str,
+    c: &Configuration,
+) -> Result<(), GeometricError> {
+    let bad = |what| Err(GeometricError::ConfigurationOutOfLimits { end, what });
+    let finite = c.position_m.iter().all(|v| v.is_finite())
+        && c.heading_rad.is_finite()
+        && c.path_angle_rad.is_finite()
+        && c.speed_mps.is_finite();
+    if !finite {
+        return bad("non-finite value");
+    }
+    if !l.speed_mps.contains(c.speed_mps) {
+        return bad("speed");
+    }
+    match &l.vertical {
+        Some(v) if !v.path_angle_rad.contains(c.path_angle_rad) => bad("path angle"),
+        None if c.path_angle_rad != 0.0 => bad("path angle (planar mission)"),
+        _ => Ok(()),
+    }
+}
+
+/// The leg in the air-relative frame from `from` to a target position `to_m` (the virtual
+/// target) with `to`'s heading, speed and path angle: the planar construction, then the path
+/// angle along it (3D), with full circles inserted at the fastest point when the climb needs a
+/// longer path.
+pub(crate) fn air_leg(
+    problem: &LegProblem,
+    env: &Envelope,
+    from: &Configuration,
+    to: &Configuration,
+    to_m: &nalgebra::Vector3<f64>,
+    options: &Options,
+    min_circles: u32,
+) -> Result<(Leg, u32), GeometricError> {
+    let clamp = |v: f64| v.clamp(env.speed_min_mps, env.speed_max_mps);
+    let q0 = [
+        from.position_m.x,
+        from.position_m.y,
+        from.heading_rad,
+        clamp(from.speed_mps),
+    ];
+    let qf = [to_m.x, to_m.y, to.heading_rad, clamp(to.speed_mps)];
+    let mut path =
+        close::leg(env, &q0, &qf, &options.search).ok_or(GeometricError::NoConstruction)?;
+    let length = |p: &path::Path2| {
+        let mut v = p.start[3];
+        p.pieces().iter().fold(0.0, |s, piece| {
+            let l = piece.length_m(v);
+            v += piece.accel_mps2 * piece.duration_s;
+            s + l
+        })
+    };
+    let total_m = length(&path);
+    let (circles, profile) = match &problem.limits.vertical {
+        None => (0, vertical::Profile::flat(total_m)),
+        Some(v) => {
+            // The fastest piece boundary: where a circle is longest for its (fixed) duration.
+            let (mut at, mut fastest, mut speed) = (0, q0[3], q0[3]);
+            for (i, piece) in path.pieces().iter().enumerate() {
+                speed += piece.accel_mps2 * piece.duration_s;
+                if speed > fastest {
+                    (at, fastest) = (i + 1, speed);
+                }
+            }
+            let loop_m = std::f64::consts::TAU * fastest / env.turn_left_radps;
+            let dz = to_m.z - from.position_m.z;
+            let (circles, profile) = vertical::design_with_loops(
+                v,
+                env.speed_max_mps,
+                from.path_angle_rad,
+                to.path_angle_rad,
+                dz,
+                total_m,
+                loop_m,
+            )?;
+            let (circles, profile) = if circles < min_circles {
+                let longer = total_m + f64::from(min_circles) * loop_m;
+                let p = vertical::design(
+                    v,
+                    env.speed_max_mps,
+                    from.path_angle_rad,
+                    to.path_angle_rad,
+                    dz,
+                    longer,
+                )
+                .ok_or(GeometricError::AltitudeUnreachable { dz_m: dz })?;
+                (min_circles, p)
+            } else {
+                (circles, profile)
+            };
+            if circles > 0 {
+                let turn = std::f64::consts::TAU * f64::from(circles) / env.turn_left_radps;
+                if !path.insert(at, path::Piece::new(turn, env.turn_left_radps, 0.0)) {
+                    return Err(GeometricError::NoConstruction);
+                }
+            }
+            (circles, profile)
+        }
+    };
+    Ok((
+        Leg {
+            path,
+            profile,
+            z0_m: from.position_m.z,
+            wind_mps: nalgebra::Vector3::zeros(),
+        },
+        circles,
+    ))
+}

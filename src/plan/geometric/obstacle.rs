@@ -1,0 +1,175 @@
+//! Obstacles for the fast generator: the leg is checked against every obstacle's clearance on a
+//! grid four times finer than the samples (every sample is a grid point); when it violates it,
+//! the leg is repaired by a detour through one waypoint configuration beside the first obstacle
+//! hit, heading along the start-target chord, i.e. two legs joined. Candidate waypoints: for a
+//! vertical cylinder, the two points abeam its centre at `radius + clearance + margin`; for a
+//! box, the four corners of its footprint inflated by `clearance + margin` (and, in 3D, the
+//! point above its top); margins of 1, 2, 4 and 8 turning radii at V_max and the speeds V_min
+//! and V_max at the waypoint. The fastest pair of legs that keeps the clearance wins; if none
+//! does, the leg is `PathBlocked` (the collocation planner handles obstacles optimally and is
+//! warm-started from this output).
+
+use super::timeline::Leg;
+use super::{free_leg, GeometricError, Options};
+use crate::ir::{Configuration, Shape};
+use crate::plan::LegProblem;
+use nalgebra::{Vector2, Vector3};
+
+/// One leg, or two legs joined at a detour waypoint.
+#[derive(Debug, Clone, Copy)]
+pub struct Route {
+    legs: [Leg; 2],
+    len: usize,
+}
+
+impl Route {
+    pub fn legs(&self) -> &[Leg] {
+        &self.legs[..self.len]
+    }
+
+    pub fn duration_s(&self) -> f64 {
+        self.legs().iter().map(Leg::duration_s).sum()
+    }
+}
+
+/// The index of the first obstacle whose clearance a sample (or grid point) of `leg` violates.
+pub fn first_violation(problem: &LegProblem, leg: &Leg, step_s: f64) -> Option<usize> {
+    let obstacles = &problem.obstacles;
+    if obstacles.items.is_empty() {
+        return None;
+    }
+    // A margin far above the sampling's rounding, far below any clearance.
+    let need = obstacles.clearance_m + 1e-7;
+    let check = |p: &Vector3<f64>| {
+        obstacles
+            .items
+            .iter()
+            .position(|o| o.shape.distance(p) < need)
+    };
+    let mut hit = None;
+    let mut end = None;
+    leg.for_each_cell(|cell| {
+        let n = 4.0 * (cell.tau_s / step_s).ceil().clamp(1.0, 1e7);
+        let h = cell.tau_s / n;
+        let mut i = 0.0;
+        while i < n {
+            let tau = h * i;
+            let t = cell.t0_s + leg.cell_time(cell, tau);
+            hit = check(&leg.sample(cell, tau, t, 0.0).position_m);
+            if hit.is_some() {
+                return false;
+            }
+            i += 1.0;
+        }
+        end = Some((*cell, cell.t0_s + leg.cell_time(cell, cell.tau_s)));
+        true
+    });
+    if hit.is_none() {
+        if let Some((cell, t)) = end {
+            hit = check(&leg.sample(&cell, cell.tau_s, t, 0.0).position_m);
+        }
+    }
+    hit
+}
+
+/// The leg of `problem`, with a detour around the first obstacle hit if needed.
+pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, GeometricError> {
+    let direct = free_leg(problem, &problem.from, &problem.to, options)?;
+    let step = options.sample_step_s.max(1e-3);
+    let Some(hit) = first_violation(problem, &direct, step) else {
+        return Ok(Route {
+            legs: [direct; 2],
+            len: 1,
+        });
+    };
+    let blocked = || GeometricError::PathBlocked {
+        obstacle: problem.obstacles.items[hit].name.clone(),
+    };
+    let mut best: Option<(f64, Route)> = None;
+    let limits = problem.limits;
+    let radius = limits.speed_mps.max / limits.turn_rate_radps.max.min(-limits.turn_rate_radps.min);
+    for waypoint in waypoints(problem, &problem.obstacles.items[hit].shape, radius) {
+        let Ok(a) = free_leg(problem, &problem.from, &waypoint, options) else {
+            continue;
+        };
+        let Ok(b) = free_leg(problem, &waypoint, &problem.to, options) else {
+            continue;
+        };
+        let total = a.duration_s() + b.duration_s();
+        if best.as_ref().is_some_and(|(t, _)| *t <= total) {
+            continue;
+        }
+        if first_violation(problem, &a, step).is_none()
+            && first_violation(problem, &b, step).is_none()
+        {
+            best = Some((
+                total,
+                Route {
+                    legs: [a, b],
+                    len: 2,
+                },
+            ));
+        }
+    }
+    best.map(|(_, r)| r).ok_or_else(blocked)
+}
+
+/// Candidate detour waypoints around `shape` (see the module documentation).
+fn waypoints(
+    problem: &LegProblem,
+    shape: &Shape,
+    radius_m: f64,
+) -> impl Iterator<Item = Configuration> {
+    let (p0, pf) = (problem.from.position_m, problem.to.position_m);
+    let chord = (pf - p0).xy();
+    let heading = if chord.norm() > 0.0 {
+        chord.y.atan2(chord.x)
+    } else {
+        problem.from.heading_rad
+    };
+    let normal = Vector2::new(-heading.sin(), heading.cos());
+    let clearance = problem.obstacles.clearance_m;
+    let mid_z = 0.5 * (p0.z + pf.z);
+    let planar = problem.is_planar();
+    let gamma = problem.limits.vertical.map_or(0.0, |v| {
+        0.0_f64.clamp(v.path_angle_rad.min, v.path_angle_rad.max)
+    });
+    let speeds = [problem.limits.speed_mps.min, problem.limits.speed_mps.max];
+    let mut points: Vec<Vector3<f64>> = Vec::new();
+    for margin in [1.0, 2.0, 4.0, 8.0].map(|k| k * radius_m) {
+        match shape {
+            Shape::Cylinder {
+                center_m, radius_m, ..
+            } => {
+                let d = radius_m + clearance + margin;
+                for side in [1.0, -1.0] {
+                    let p = center_m + normal * (side * d);
+                    points.push(Vector3::new(p.x, p.y, mid_z));
+                }
+            }
+            Shape::Box(b) => {
+                let e = clearance + margin;
+                for (x, y) in [
+                    (b.min_m.x - e, b.min_m.y - e),
+                    (b.max_m.x + e, b.min_m.y - e),
+                    (b.max_m.x + e, b.max_m.y + e),
+                    (b.min_m.x - e, b.max_m.y + e),
+                ] {
+                    points.push(Vector3::new(x, y, mid_z));
+                }
+                if !planar {
+                    let c = 0.5 * (b.min_m + b.max_m);
+                    points.push(Vector3::new(c.x, c.y, b.max_m.z + e));
+                }
+            }
+        }
+    }
+    points.into_iter().flat_map(move |p| {
+        speeds.into_iter().map(move |v| Configuration {
+            position_m: p,
+            path_angle_rad: gamma,
+            heading_rad: heading,
+            speed_mps: v,
+        })
+    })
+}

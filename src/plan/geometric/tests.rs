@@ -1,0 +1,359 @@
+//! End-to-end tests of the generator against the independent checker (`plan::trajectory::verify`)
+//! and against closed forms.
+
+use super::*;
+use crate::ir::{Interval, Obstacle, Obstacles, Shape, VerticalLimits};
+use crate::model::kinematic::closed_form;
+use crate::plan::trajectory::{verify, Tolerance};
+use crate::testing::Rng;
+use crate::wind::WindField;
+use nalgebra::{Vector2, Vector3};
+use std::f64::consts::PI;
+
+/// Thesis Table 3.5 (Example 3.1) and the peer's S3 (random pairs): V in [0.01, 1] m/s,
+/// V-dot in [-0.12, 0.12] m/s^2, chi-dot bound given.
+fn planar_limits(turn_deg_s: f64) -> Limits {
+    Limits {
+        speed_mps: Interval {
+            min: 0.01,
+            max: 1.0,
+        },
+        vertical: None,
+        turn_rate_radps: Interval {
+            min: -turn_deg_s.to_radians(),
+            max: turn_deg_s.to_radians(),
+        },
+        accel_mps2: Interval {
+            min: -0.12,
+            max: 0.12,
+        },
+        span: Default::default(),
+    }
+}
+
+/// Thesis Tables 3.7/3.8 (the peer's S1).
+fn s1_limits() -> Limits {
+    Limits {
+        speed_mps: Interval { min: 0.1, max: 4.0 },
+        vertical: Some(VerticalLimits {
+            path_angle_rad: Interval {
+                min: -0.35,
+                max: 0.35,
+            },
+            climb_rate_radps: Interval {
+                min: -0.26,
+                max: 0.26,
+            },
+        }),
+        turn_rate_radps: Interval {
+            min: -0.52,
+            max: 0.52,
+        },
+        accel_mps2: Interval {
+            min: -1.25,
+            max: 1.25,
+        },
+        span: Default::default(),
+    }
+}
+
+fn config(x: f64, y: f64, z: f64, gamma: f64, chi: f64, v: f64) -> Configuration {
+    Configuration {
+        position_m: Vector3::new(x, y, z),
+        path_angle_rad: gamma,
+        heading_rad: chi.rem_euclid(std::f64::consts::TAU),
+        speed_mps: v,
+    }
+}
+
+fn no_obstacles() -> Obstacles {
+    Obstacles {
+        clearance_m: 0.0,
+        items: Vec::new(),
+    }
+}
+
+fn problem<'a>(
+    from: Configuration,
+    to: Configuration,
+    limits: &'a Limits,
+    wind: &'a WindField,
+    obstacles: &'a Obstacles,
+) -> LegProblem<'a> {
+    LegProblem {
+        from,
+        to,
+        limits,
+        wind,
+        start_s: 0.0,
+        obstacles,
+    }
+}
+
+/// Plans, checks with the independent checker at the acceptance tolerances and returns the
+/// trajectory.
+fn planned(p: &LegProblem) -> Trajectory {
+    let traj = match plan(p) {
+        Ok(t) => t,
+        Err(e) => panic!("{e} for {:?} -> {:?}", p.from, p.to),
+    };
+    if let Err(v) = verify(&traj, p, &Tolerance::default()) {
+        panic!("{v} for {:?} -> {:?}", p.from, p.to);
+    }
+    traj
+}
+
+#[test]
+fn thesis_example_3_1_takes_about_15_s() {
+    let source = include_str!("../../../missions/example-3-1.mission");
+    let mission = crate::check_source(source).mission.unwrap();
+    let crate::ir::Task::Waypoints(points) = &mission.task else {
+        panic!("Example 3.1 is a waypoint mission");
+    };
+    let wind = WindField::new(&mission.wind);
+    let p = problem(
+        mission.base.config,
+        points[0].config,
+        &mission.limits,
+        &wind,
+        &mission.obstacles,
+    );
+    let traj = planned(&p);
+    let t = traj.duration_s();
+    // The optimum is 14.6838 s (peer S2, Hermite-Simpson N = 100/200, to about 1e-4 s); the
+    // thesis's sub-optimal trajectory about 15 s. Here the spiral-tangent-spiral leg with the
+    // saturating spirals is the optimum's structure: no faster than the optimum less the
+    // peer's discretisation error, no slower than the thesis's figure.
+    assert!(t > 14.6836 && t < 15.0, "{t}");
+    let lt = leg_time(&p).unwrap();
+    // The same leg: the time of the last sample is the sum the leg time computes.
+    assert!((lt - t).abs() < 1e-9, "{lt} vs {t}");
+}
+
+/// A random planar pair of the peer's S3 distribution (start at the origin, target in a 20 m
+/// square), with some very close ones.
+fn random_pair(rng: &mut Rng, close: bool) -> (Configuration, Configuration) {
+    let scale = if close { 0.5 } else { 10.0 };
+    let from = config(
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        PI * rng.uniform(),
+        0.525 + 0.475 * rng.uniform(),
+    );
+    let to = config(
+        scale * rng.uniform(),
+        scale * rng.uniform(),
+        0.0,
+        0.0,
+        PI * rng.uniform(),
+        0.525 + 0.475 * rng.uniform(),
+    );
+    (from, to)
+}
+
+#[test]
+fn random_pairs_keep_every_limit_and_reach_the_target() {
+    let limits = planar_limits(20.0);
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let mut rng = Rng(0x5eed_0001);
+    for i in 0..300 {
+        let (from, to) = random_pair(&mut rng, i % 3 == 0);
+        let p = problem(from, to, &limits, &calm, &obstacles);
+        planned(&p);
+    }
+}
+
+#[test]
+fn samples_follow_the_model_between_them() {
+    // Planar calm and windy legs: between two samples the control is constant, so the closed
+    // form from one sample must give the next. Closed forms of size ~10 m: 1e-9 m.
+    let limits = planar_limits(20.0);
+    let obstacles = no_obstacles();
+    let mut rng = Rng(0x5eed_0002);
+    for wind in [Vector3::zeros(), Vector3::new(0.3, -0.2, 0.0)] {
+        let field = WindField::constant(wind);
+        for _ in 0..30 {
+            let (from, to) = random_pair(&mut rng, false);
+            let traj = planned(&problem(from, to, &limits, &field, &obstacles));
+            for pair in traj.samples.windows(2) {
+                let (a, b) = (&pair[0], &pair[1]);
+                let x0 = [a.position_m.x, a.position_m.y, a.heading_rad, a.speed_mps];
+                let dt = b.t_s - a.t_s;
+                let (w, acc) = (a.control.y, a.control.z);
+                let x1 = if w == 0.0 {
+                    closed_form::straight(x0, acc, (wind.x, wind.y), dt)
+                } else {
+                    closed_form::spiral(x0, w, acc, (wind.x, wind.y), dt)
+                };
+                assert!((x1[0] - b.position_m.x).abs() < 1e-9, "{a:?} -> {b:?}");
+                assert!((x1[1] - b.position_m.y).abs() < 1e-9);
+                assert!((x1[2] - b.heading_rad).abs() < 1e-9);
+                assert!((x1[3] - b.speed_mps).abs() < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn coincident_and_reversed_configurations_get_a_trajectory() {
+    // The thesis's failure case: configurations too close for spiral-tangent-spiral.
+    let limits = planar_limits(10.0);
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let a = config(1.0, 2.0, 0.0, 0.0, 0.3, 0.5);
+    for b in [
+        a,
+        config(1.0, 2.0, 0.0, 0.0, 0.3 + PI, 0.5),
+        config(1.05, 2.0, 0.0, 0.0, 0.3, 0.02),
+        config(1.0, 2.1, 0.0, 0.0, 2.0, 1.0),
+    ] {
+        planned(&problem(a, b, &limits, &calm, &obstacles));
+    }
+}
+
+#[test]
+fn the_target_heading_is_reached_modulo_a_full_turn() {
+    // A target straight ahead with the start's heading plus 2 pi: the fastest winding is no
+    // turn at all, Appendix B's straight alone: 0.5 -> 1 m/s takes 4.1667 s and 3.125 m,
+    // 1 -> 0.5 m/s as much, so 20 m takes 8.3333 + 13.75 s.
+    let limits = planar_limits(10.0);
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let from = config(0.0, 0.0, 0.0, 0.0, 0.0, 0.5);
+    let mut to = config(20.0, 0.0, 0.0, 0.0, 0.0, 0.5);
+    to.heading_rad = std::f64::consts::TAU - 1e-13;
+    let traj = planned(&problem(from, to, &limits, &calm, &obstacles));
+    let expected = 2.0 * 0.5 / 0.12 + (20.0 - 2.0 * 3.125);
+    // A root of the tangent equation at theta ~ 1e-13: times within 1e-9 s.
+    assert!(
+        (traj.duration_s() - expected).abs() < 1e-9,
+        "{}",
+        traj.duration_s()
+    );
+}
+
+#[test]
+fn constant_wind_reaches_the_target_on_the_ground() {
+    let limits = planar_limits(20.0);
+    let obstacles = no_obstacles();
+    let mut rng = Rng(0x5eed_0003);
+    for wind in [Vector3::new(0.3, 0.0, 0.0), Vector3::new(-0.2, 0.4, 0.0)] {
+        let field = WindField::constant(wind);
+        for _ in 0..50 {
+            let (from, to) = random_pair(&mut rng, false);
+            planned(&problem(from, to, &limits, &field, &obstacles));
+        }
+    }
+    let strong = WindField::constant(Vector3::new(1.5, 0.0, 0.0));
+    let (from, to) = random_pair(&mut rng, false);
+    let err = plan(&problem(from, to, &limits, &strong, &obstacles));
+    assert!(matches!(err, Err(GeometricError::WindTooStrong { .. })));
+}
+
+#[test]
+fn thesis_tables_3_7_3_8_climb_in_3d() {
+    let limits = s1_limits();
+    let obstacles = no_obstacles();
+    let from = config(0.0, 0.0, 0.0, 0.25, 0.5, 2.0);
+    let to = config(16.0, 14.0, 20.0, 0.0, 0.0, 0.5);
+    for wind in [0.0, 0.3, 1.5, -1.5] {
+        let field = WindField::constant(Vector3::new(wind, 0.0, 0.0));
+        let traj = planned(&problem(from, to, &limits, &field, &obstacles));
+        // 16.4115 s is the analytic lower bound of any wind (peer README).
+        assert!(traj.duration_s() > 16.41, "{}", traj.duration_s());
+    }
+}
+
+#[test]
+fn random_3d_pairs_keep_every_limit() {
+    let limits = s1_limits();
+    let obstacles = no_obstacles();
+    let field = WindField::constant(Vector3::new(0.5, -0.3, 0.1));
+    let mut rng = Rng(0x5eed_0004);
+    for _ in 0..60 {
+        let from = config(
+            0.0,
+            0.0,
+            0.0,
+            0.3 * rng.uniform(),
+            PI * rng.uniform(),
+            2.0 + 1.9 * rng.uniform(),
+        );
+        let to = config(
+            30.0 * rng.uniform(),
+            30.0 * rng.uniform(),
+            15.0 * rng.uniform(),
+            0.3 * rng.uniform(),
+            PI * rng.uniform(),
+            2.0 + 1.9 * rng.uniform(),
+        );
+        planned(&problem(from, to, &limits, &field, &obstacles));
+    }
+}
+
+#[test]
+fn a_pier_between_start_and_goal_is_flown_around() {
+    let limits = planar_limits(20.0);
+    let calm = WindField::constant(Vector3::zeros());
+    let clear = no_obstacles();
+    let pier = Obstacles {
+        clearance_m: 0.5,
+        items: vec![Obstacle {
+            name: "pier".into(),
+            shape: Shape::Cylinder {
+                center_m: Vector2::new(10.0, 0.0),
+                radius_m: 1.0,
+                z_min_m: -10.0,
+                z_max_m: 30.0,
+            },
+            span: Default::default(),
+        }],
+    };
+    let from = config(0.0, 0.0, 0.0, 0.0, 0.0, 0.5);
+    let to = config(20.0, 0.0, 0.0, 0.0, 0.0, 0.5);
+    let direct = planned(&problem(from, to, &limits, &calm, &clear));
+    // The direct leg goes through the pier ...
+    let p = problem(from, to, &limits, &calm, &pier);
+    assert!(verify(&direct, &p, &Tolerance::default()).is_err());
+    // ... the planned one around it, with the clearance (checked by `planned`).
+    let around = planned(&p);
+    assert!(around.duration_s() > direct.duration_s());
+    assert!((leg_time(&p).unwrap() - around.duration_s()).abs() < 1e-9);
+}
+
+#[test]
+fn a_target_inside_the_clearance_is_blocked() {
+    let limits = planar_limits(20.0);
+    let calm = WindField::constant(Vector3::zeros());
+    let pier = Obstacles {
+        clearance_m: 0.5,
+        items: vec![Obstacle {
+            name: "pier".into(),
+            shape: Shape::Cylinder {
+                center_m: Vector2::new(10.0, 0.0),
+                radius_m: 1.0,
+                z_min_m: -10.0,
+                z_max_m: 30.0,
+            },
+            span: Default::default(),
+        }],
+    };
+    let from = config(0.0, 0.0, 0.0, 0.0, 0.0, 0.5);
+    let to = config(10.0, 1.2, 0.0, 0.0, 0.0, 0.5);
+    let err = plan(&problem(from, to, &limits, &calm, &pier));
+    assert!(matches!(err, Err(GeometricError::PathBlocked { ref obstacle }) if obstacle == "pier"));
+}
+
+#[test]
+fn limits_without_both_turn_directions_are_refused() {
+    let mut limits = planar_limits(20.0);
+    limits.turn_rate_radps.min = 0.0;
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let from = config(0.0, 0.0, 0.0, 0.0, 0.0, 0.5);
+    let err = leg_time(&problem(from, from, &limits, &calm, &obstacles));
+    assert!(matches!(err, Err(GeometricError::UnsupportedLimits { .. })));
+}

@@ -1,0 +1,201 @@
+//! A leg in time: the planar air-relative path, the path-angle profile along it and the wind
+//! drift, evaluated at any point without allocation. The leg is cut into cells (a planar piece,
+//! further split where the path-angle profile changes formula); in each cell the planar state is
+//! a closed form of the planar time `tau`, and the time is `t = int dtau / cos(gamma)` (exact
+//! when gamma is constant on the cell, 8-point Gauss-Legendre per second otherwise).
+
+use super::path::{propagate, Path2, Piece, State2};
+use super::vertical::Profile;
+use crate::plan::Sample;
+use nalgebra::Vector3;
+
+/// A leg ready to be evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leg {
+    pub path: Path2,
+    pub profile: Profile,
+    pub z0_m: f64,
+    pub wind_mps: Vector3<f64>,
+}
+
+/// One cell: constant planar controls and one path-angle formula.
+#[derive(Debug, Clone, Copy)]
+pub struct Cell {
+    pub start: State2,
+    pub piece: Piece,
+    /// Arclength at the cell's start, m.
+    pub s0_m: f64,
+    /// Time at the cell's start, s.
+    pub t0_s: f64,
+    /// Planar duration, s.
+    pub tau_s: f64,
+}
+
+const GL_X: [f64; 4] = [
+    0.183_434_642_495_649_8,
+    0.525_532_409_916_329_0,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_3,
+];
+const GL_W: [f64; 4] = [
+    0.362_683_783_378_362_0,
+    0.313_706_645_877_887_3,
+    0.222_381_034_453_374_5,
+    0.101_228_536_290_376_3,
+];
+
+/// Planar time to fly `ds` from speed `v` at acceleration `a` (the root of `v t + a t^2/2 = ds`
+/// in its cancellation-free form `2 ds / (v + sqrt(v^2 + 2 a ds))`).
+fn tau_for(ds: f64, v: f64, a: f64) -> f64 {
+    let disc = (v * v + 2.0 * a * ds).max(0.0);
+    let den = v + disc.sqrt();
+    if den > 0.0 {
+        2.0 * ds / den
+    } else {
+        0.0
+    }
+}
+
+impl Leg {
+    /// Calls `f` on every cell in flight order; stops early when it returns `false`.
+    pub fn for_each_cell(&self, mut f: impl FnMut(&Cell) -> bool) {
+        let breaks = self.profile.breaks_m();
+        let mut q = self.path.start;
+        let (mut s, mut t) = (0.0, 0.0);
+        for piece in self.path.pieces() {
+            let len = piece.length_m(q[3]);
+            let mut tau_done = 0.0;
+            let mut cut = [f64::INFINITY; 2];
+            for (c, b) in cut.iter_mut().zip(breaks) {
+                if b > s && b < s + len {
+                    *c = tau_for(b - s, q[3], piece.accel_mps2).min(piece.duration_s);
+                }
+            }
+            cut.sort_by(f64::total_cmp);
+            for end in cut.into_iter().chain([piece.duration_s]) {
+                if !(end > tau_done) || end > piece.duration_s {
+                    continue;
+                }
+                let start = propagate(&q, piece, tau_done);
+                let cell = Cell {
+                    start,
+                    piece: Piece::new(end - tau_done, piece.turn_rate_radps, piece.accel_mps2),
+                    s0_m: s + Piece::new(tau_done, 0.0, piece.accel_mps2).length_m(q[3]),
+                    t0_s: t,
+                    tau_s: end - tau_done,
+                };
+                if !f(&cell) {
+                    return;
+                }
+                t += self.cell_time(&cell, cell.tau_s);
+                tau_done = end;
+            }
+            q = propagate(&q, piece, piece.duration_s);
+            s += len;
+        }
+    }
+
+    /// Time from the cell's start to planar time `tau` into it.
+    pub fn cell_time(&self, cell: &Cell, tau: f64) -> f64 {
+        if self.profile.is_flat() {
+            return tau;
+        }
+        let mid = cell.s0_m + 0.5 * cell.piece.length_m(cell.start[3]);
+        let (gamma, slope) = self.profile.gamma_at(mid);
+        if slope == 0.0 {
+            return tau / gamma.cos();
+        }
+        let n = tau.ceil().clamp(1.0, 1e6) as usize;
+        let h = tau / n as f64;
+        let (v, a) = (cell.start[3], cell.piece.accel_mps2);
+        let mut total = 0.0;
+        for i in 0..n {
+            let c = (i as f64 + 0.5) * h;
+            for (x, w) in GL_X.iter().zip(GL_W) {
+                for u in [c - 0.5 * h * x, c + 0.5 * h * x] {
+                    let s = cell.s0_m + v * u + 0.5 * a * u * u;
+                    total += 0.5 * h * w / self.profile.gamma_at(s).0.cos();
+                }
+            }
+        }
+        total
+    }
+
+    /// Every sample of the leg, about `step_s` apart in planar time and at every cell boundary,
+    /// time stamps shifted by `offset_s`, appended to `out` (the first one too: the caller
+    /// drops it when joining legs).
+    pub fn samples(&self, step_s: f64, offset_s: f64, out: &mut Vec<Sample>) {
+        let mut last: Option<(Cell, f64)> = None;
+        self.for_each_cell(|cell| {
+            let n = (cell.tau_s / step_s).ceil().clamp(1.0, 1e7) as usize;
+            let h = cell.tau_s / n as f64;
+            for i in 0..n {
+                let tau = h * i as f64;
+                let t = cell.t0_s + self.cell_time(cell, tau);
+                push(out, self.sample(cell, tau, t, offset_s));
+            }
+            last = Some((*cell, cell.t0_s + self.cell_time(cell, cell.tau_s)));
+            true
+        });
+        match last {
+            Some((cell, t)) => push(out, self.sample(&cell, cell.tau_s, t, offset_s)),
+            None => {
+                // A leg of no pieces (start = target): one sample; the caller adds a second.
+                let cell = Cell {
+                    start: self.path.start,
+                    piece: Piece::default(),
+                    s0_m: 0.0,
+                    t0_s: 0.0,
+                    tau_s: 0.0,
+                };
+                push(out, self.sample(&cell, 0.0, 0.0, offset_s));
+            }
+        }
+    }
+
+    /// Duration of the leg, s.
+    pub fn duration_s(&self) -> f64 {
+        let mut end = 0.0;
+        self.for_each_cell(|c| {
+            end = c.t0_s + self.cell_time(c, c.tau_s);
+            true
+        });
+        end
+    }
+
+    /// The sample at planar time `tau` into `cell`, at time `t_s` (given, so that it can be
+    /// the exact cumulative time), with `offset_s` added to the time stamp.
+    pub fn sample(&self, cell: &Cell, tau: f64, t_s: f64, offset_s: f64) -> Sample {
+        let q = propagate(&cell.start, &cell.piece, tau);
+        let s = cell.s0_m + Piece::new(tau, 0.0, cell.piece.accel_mps2).length_m(cell.start[3]);
+        let (gamma, slope) = self.profile.gamma_at(s.min(self.profile.total_m));
+        let cg = gamma.cos();
+        let z = self.z0_m + self.profile.dz_at(s.min(self.profile.total_m));
+        let air = Vector3::new(q[0], q[1], z);
+        Sample {
+            t_s: offset_s + t_s,
+            position_m: air + self.wind_mps * t_s,
+            path_angle_rad: gamma,
+            heading_rad: q[2],
+            speed_mps: q[3],
+            control: Vector3::new(
+                slope * q[3] * cg,
+                cell.piece.turn_rate_radps * cg,
+                cell.piece.accel_mps2 * cg,
+            ),
+        }
+    }
+}
+
+/// Appends `s`, replacing the previous sample when the two are closer than 1e-9 s in time (a
+/// piece shorter than that, from rounding): the later state wins, except over the first sample.
+fn push(out: &mut Vec<Sample>, s: Sample) {
+    let close = out.last().is_some_and(|p| s.t_s - p.t_s < 1e-9);
+    if !close {
+        out.push(s);
+    } else if out.len() > 1 {
+        if let Some(p) = out.last_mut() {
+            *p = s;
+        }
+    }
+}

@@ -1,0 +1,176 @@
+//! Constant wind: the leg is planned in the air-relative frame, where the model has no wind, to
+//! a virtual target that moves against the wind, `p_virtual(T) = p_f - W T`; the ground track is
+//! the air track plus `W t`, so it reaches `p_f` exactly when the air leg to `p_virtual(T)` lasts
+//! `T`. The arrival time is the fixed point of `T -> duration(leg to p_f - W T)`, iterated from
+//! the calm-air duration (the map contracts by about |W| / V, derived from
+//! `d duration / d target ~ 1 / V`) until the ground miss `|W| |T_next - T|` is below 1e-10 m.
+//!
+//! The wind is the forecast segment active at the leg's start (`WindField::steady_at`); gusts
+//! are unknown to the planner, Venturi factors and later forecast segments are left to the
+//! collocation planner and the supervision's re-planning. On a planar mission the vertical wind
+//! is ignored (the altitude is held).
+
+use super::timeline::Leg;
+use super::{air_leg, Envelope, GeometricError, Options};
+use crate::ir::Configuration;
+use crate::plan::LegProblem;
+use nalgebra::Vector3;
+
+/// The wind the leg is planned with.
+pub fn steady_wind(problem: &LegProblem) -> Vector3<f64> {
+    let w = problem.wind.steady_at(problem.start_s);
+    if problem.is_planar() {
+        Vector3::new(w.x, w.y, 0.0)
+    } else {
+        w
+    }
+}
+
+/// The leg whose ground track goes from `from` to `to` in the problem's wind.
+pub fn solve(
+    problem: &LegProblem,
+    env: &Envelope,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+) -> Result<Leg, GeometricError> {
+    let w = steady_wind(problem);
+    let speed = w.norm();
+    if !speed.is_finite() || speed >= env.speed_max_mps {
+        return Err(GeometricError::WindTooStrong { wind_mps: speed });
+    }
+    let (leg, _) = air_leg(problem, env, from, to, &to.position_m, options, 0)?;
+    if speed == 0.0 {
+        return Ok(leg);
+    }
+    let mut last = GeometricError::WindNoConvergence {
+        residual_m: f64::INFINITY,
+    };
+    // A climb lengthened by full circles jumps by a circle's duration when their number
+    // changes: if the arrival time sits on such a jump, fly one more circle throughout.
+    for min_circles in 0..4 {
+        match arrival(
+            problem,
+            env,
+            from,
+            to,
+            options,
+            w,
+            leg.duration_s(),
+            min_circles,
+        ) {
+            Ok(mut leg) => {
+                leg.wind_mps = w;
+                return Ok(leg);
+            }
+            Err(e) => last = e,
+        }
+        if problem.is_planar() {
+            break;
+        }
+    }
+    if problem.is_planar() {
+        // The fastest family can change with the virtual target, and the duration jumps where
+        // a family's tangent appears: follow each family alone and keep the fastest arrival.
+        let mut best: Option<Leg> = None;
+        for family in 0..super::tangent::FAMILIES {
+            let mut one = *options;
+            one.search.family = Some(family);
+            one.search.all_turn_pairs = true;
+            one.search.extra_windings = 1;
+            let Ok((calm, _)) = air_leg(problem, env, from, to, &to.position_m, &one, 0) else {
+                continue;
+            };
+            if let Ok(mut leg) = arrival(problem, env, from, to, &one, w, calm.duration_s(), 0) {
+                leg.wind_mps = w;
+                if best
+                    .as_ref()
+                    .is_none_or(|b| leg.duration_s() < b.duration_s())
+                {
+                    best = Some(leg);
+                }
+            }
+        }
+        if let Some(leg) = best {
+            return Ok(leg);
+        }
+    }
+    Err(last)
+}
+
+/// The root of `g(T) = duration(air leg to p_f - W T) - T`, bracketed from `g(0) > 0` by
+/// doubling (g falls like `(|W| / V_max - 1) T` for large T) and refined by the Illinois method
+/// to a ground miss `|W| |g| < 1e-10 m`. The fixed-point iteration is not used: it diverges
+/// when |W| exceeds the airspeed flown, common at low speeds.
+#[allow(clippy::too_many_arguments)]
+fn arrival(
+    problem: &LegProblem,
+    env: &Envelope,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+    w: Vector3<f64>,
+    calm_s: f64,
+    min_circles: u32,
+) -> Result<Leg, GeometricError> {
+    let speed = w.norm();
+    let leg_at = |t: f64| {
+        air_leg(
+            problem,
+            env,
+            from,
+            to,
+            &(to.position_m - w * t),
+            options,
+            min_circles,
+        )
+        .map(|(leg, _)| leg)
+    };
+    let g = |leg: &Leg, t: f64| leg.duration_s() - t;
+    let (mut a, mut leg_a) = (0.0, leg_at(0.0)?);
+    let mut fa = g(&leg_a, a);
+    let mut b = calm_s.max(1.0);
+    let mut leg_b = leg_at(b)?;
+    let mut fb = g(&leg_b, b);
+    let mut doublings = 0;
+    while fb > 0.0 {
+        (a, fa, leg_a) = (b, fb, leg_b);
+        b *= 2.0;
+        leg_b = leg_at(b)?;
+        fb = g(&leg_b, b);
+        doublings += 1;
+        if doublings > 60 {
+            return Err(GeometricError::WindNoConvergence {
+                residual_m: speed * fb,
+            });
+        }
+    }
+    for _ in 0..200 {
+        if speed * fa.abs() < 1e-10 {
+            return Ok(leg_a);
+        }
+        if speed * fb.abs() < 1e-10 {
+            return Ok(leg_b);
+        }
+        if (b - a).abs() <= 1e-15 * b.abs() {
+            break;
+        }
+        let c = b - fb * (b - a) / (fb - fa);
+        let c = if c.is_finite() && c > a.min(b) && c < a.max(b) {
+            c
+        } else {
+            0.5 * (a + b)
+        };
+        let leg_c = leg_at(c)?;
+        let fc = g(&leg_c, c);
+        if fc * fb < 0.0 {
+            (a, fa, leg_a) = (b, fb, leg_b);
+        } else {
+            fa *= 0.5;
+        }
+        (b, fb, leg_b) = (c, fc, leg_c);
+    }
+    Err(GeometricError::WindNoConvergence {
+        residual_m: speed * fa.abs().min(fb.abs()),
+    })
+}
