@@ -8,6 +8,7 @@
 //! - [`collocation`]: the free-final-time optimal control problem by direct collocation, solved
 //!   by sequential quadratic programming with clarabel.
 
+pub mod geometric;
 pub mod track;
 pub mod trajectory;
 
