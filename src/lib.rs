@@ -4,6 +4,7 @@
 pub mod check;
 pub mod control;
 pub mod diagnostic;
+pub mod emit;
 pub mod ir;
 pub mod model;
 pub mod plan;

@@ -381,16 +381,33 @@ pub fn kinematic_schedule(
         });
     }
     let umax = u_max(limits);
+    // A planar mission (no climb rate): P of the planar model (thesis B.1, states x, y, chi,
+    // V and controls chi', V'), embedded with zero z and gamma rows and columns, so that L
+    // ignores the altitude and path angle the planar flight holds fixed and psi1 never asks
+    // for a climb.
+    let planar = umax[0] == 0.0;
     for (value, which) in umax.iter().zip(["climb_rate", "turn_rate", "accel"]) {
-        if *value <= 0.0 {
+        if *value <= 0.0 && !(planar && which == "climb_rate") {
             return Err(SynthesisError::ZeroControlLimit { which });
         }
     }
+    let kept: &[usize] = if planar {
+        &[0, 1, 4, 5]
+    } else {
+        &[0, 1, 2, 3, 4, 5]
+    };
+    let controls: &[usize] = if planar { &[1, 2] } else { &[0, 1, 2] };
     let model = Kinematic { limits: *limits };
-    let q = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(q_diag));
-    let r = DMatrix::from_fn(3, 3, |i, j| {
+    let q = DMatrix::from_fn(kept.len(), kept.len(), |i, j| {
         if i == j {
-            r_scale / (umax[i] * umax[i])
+            q_diag[kept[i]]
+        } else {
+            0.0
+        }
+    });
+    let r = DMatrix::from_fn(controls.len(), controls.len(), |i, j| {
+        if i == j {
+            r_scale / (umax[controls[i]] * umax[controls[i]])
         } else {
             0.0
         }
@@ -399,15 +416,21 @@ pub fn kinematic_schedule(
     for (index, &(gamma, chi, v)) in points.iter().enumerate() {
         let x = SVector::<f64, 6>::new(0.0, 0.0, 0.0, gamma, chi, v);
         let (a, b) = model.jacobians(&x, &SVector::zeros(), &WindSample::calm());
-        let a = DMatrix::from_column_slice(6, 6, a.as_slice());
-        let b = DMatrix::from_column_slice(6, 3, b.as_slice());
+        let a = DMatrix::from_fn(kept.len(), kept.len(), |i, j| a[(kept[i], kept[j])]);
+        let b = DMatrix::from_fn(kept.len(), controls.len(), |i, j| b[(kept[i], controls[j])]);
         let sol = super::riccati::solve_care(&a, &b, &q, &r)
             .map_err(|source| SynthesisError::Riccati { index, source })?;
+        let mut p = Gain6::zeros();
+        for (i, &ki) in kept.iter().enumerate() {
+            for (j, &kj) in kept.iter().enumerate() {
+                p[(ki, kj)] = sol.p[(i, j)];
+            }
+        }
         out.push(ScheduledGain {
             path_angle_rad: gamma,
             heading_rad: chi,
             speed_mps: v,
-            p: Gain6::from_column_slice(sol.p.as_slice()),
+            p,
         });
     }
     Ok(GainSchedule {

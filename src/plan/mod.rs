@@ -1,15 +1,20 @@
 //! Planning: minimum-time reference trajectories between configurations (thesis 3.3).
 //!
+//! - [`compile`]: the stage's entry point, [`compile()`]: a mission into its [`Plan`];
 //! - [`track`]: the reference of a `track` mission as a function of time (thesis 4.4.1);
 //! - [`trajectory`]: what every planner returns (time-stamped state and control samples of the
 //!   kinematic model, thesis 4.24) and the problem it is asked to solve ([`LegProblem`]), with
 //!   the independent checker of limits, boundary configurations and clearance;
+//! - [`matrix`]: the travel-time matrix of an inspection mission (thesis 3.3.4);
 //! - [`geometric`]: the fast sub-optimal generator (thesis Algorithm 3.1, Appendices A-C);
 //! - [`collocation`]: the free-final-time optimal control problem by direct collocation, solved
 //!   by sequential quadratic programming with clarabel.
 
+pub mod compile;
 pub mod geometric;
+pub mod matrix;
 pub mod track;
 pub mod trajectory;
 
+pub use compile::{compile, Plan, PlanError};
 pub use trajectory::{LegProblem, Sample, Trajectory, Violation};

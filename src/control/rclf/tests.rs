@@ -215,3 +215,39 @@ fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
         }
     }
 }
+
+#[test]
+fn a_planar_schedule_solves_the_planar_riccati_equation() {
+    // No climb rate: P is the planar model's (B.1) Riccati solution on (x, y, chi, V),
+    // embedded with zero z and gamma rows; its CARE residual is at rounding level.
+    let limits = RateLimits {
+        climb_rate_radps: (0.0, 0.0),
+        ..table_4_1()
+    };
+    let q = [100.0, 100.0, 1e4, 10.0, 10.0, 10.0];
+    let s = kinematic_schedule(&[(0.0, 1.0, 5.0)], &q, 1e4, &limits, METRIC).expect("planar");
+    let p = &s.points[0].p;
+    for k in [2, 3] {
+        assert!(p.row(k).iter().all(|v| *v == 0.0) && p.column(k).iter().all(|v| *v == 0.0));
+    }
+    let kept = [0, 1, 4, 5];
+    let p4 = nalgebra::Matrix4::from_fn(|i, j| p[(kept[i], kept[j])]);
+    let (chi, v) = (1.0f64, 5.0);
+    let mut a = nalgebra::Matrix4::zeros();
+    a[(0, 2)] = -v * chi.sin();
+    a[(0, 3)] = chi.cos();
+    a[(1, 2)] = v * chi.cos();
+    a[(1, 3)] = chi.sin();
+    let mut b = nalgebra::Matrix4x2::zeros();
+    b[(2, 0)] = 1.0;
+    b[(3, 1)] = 1.0;
+    let (tr, ac) = (20f64.to_radians(), 1.25);
+    let r_inv = nalgebra::Matrix2::new(tr * tr / 1e4, 0.0, 0.0, ac * ac / 1e4);
+    let qm = nalgebra::Matrix4::from_diagonal(&nalgebra::Vector4::new(100.0, 100.0, 10.0, 10.0));
+    let res = a.transpose() * p4 + p4 * a - p4 * b * r_inv * b.transpose() * p4 + qm;
+    // Relative to the size of the terms that cancel (|A'P| ~ 1e4): rounding ~1e-12.
+    assert!(
+        res.abs().max() < 1e-9 * (a.transpose() * p4).abs().max(),
+        "{res}"
+    );
+}

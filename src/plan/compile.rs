@@ -1,0 +1,383 @@
+//! The plan stage's entry point: a checked mission compiled into its reference plan (the
+//! routed tours with their trajectories, or a track's reference) and its controller gains.
+//!
+//! - Track missions: the reference of `plan::track`, sampled every [`TRACK_SAMPLE_S`] and at
+//!   every segment start; no tours.
+//! - Waypoint missions: one tour, the base then the waypoints in order (no return), each leg the
+//!   minimum-time trajectory of the mission's `planner { trajectory ... }` method, planned with
+//!   the forecast wind of its start time; legs follow each other without pause.
+//! - Inspection missions: routed tours (issue 6: not yet compiled here).
+//!
+//! Controller: the kinematic RCLF law for point-mass and quadrotor vehicles (the quadrotor's
+//! autopilot is fed by it, `docs/control.md`), with the mission's operating points or points
+//! chosen along every sample of the plan; the 9-state law for an airship.
+
+use super::geometric::{self, GeometricError};
+use super::matrix::{self, MatrixError};
+use super::track::TrackReference;
+use super::{LegProblem, Sample, Trajectory};
+use crate::control::rclf::SynthesisError;
+use crate::control::synthesis;
+use crate::ir::{self, Configuration, Mission, Task, TrajectoryMethod, VehicleKind};
+use crate::wind::WindField;
+use miette::Diagnostic;
+use nalgebra::{DMatrix, Vector3};
+use thiserror::Error;
+
+/// Sampling period of a track's reference, s.
+pub const TRACK_SAMPLE_S: f64 = 1.0;
+
+/// The compiled plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub mission: String,
+    pub vehicle: ir::Vehicle,
+    /// The base first, then the mission's points in their written order.
+    pub nodes: Vec<PlanNode>,
+    /// `travel_time_s[i][j]`: the fast generator's time from `nodes[i]` to `nodes[j]`.
+    pub travel_time_s: Vec<Vec<f64>>,
+    pub tours: Vec<Tour>,
+    /// A track mission's reference.
+    pub reference: Option<Trajectory>,
+    pub controller: ControllerPlan,
+    pub supervision: ir::Supervision,
+}
+
+impl Plan {
+    pub fn total_flight_time_s(&self) -> f64 {
+        self.tours.iter().map(|t| t.flight_time_s).sum()
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NodeRole {
+    Base,
+    Inspect,
+    Waypoint,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanNode {
+    pub name: String,
+    pub role: NodeRole,
+    pub config: Configuration,
+    pub dwell_s: f64,
+}
+
+/// One flight: node indices in visiting order, and the legs between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tour {
+    pub nodes: Vec<usize>,
+    pub legs: Vec<Leg>,
+    /// Travel plus dwell, s.
+    pub flight_time_s: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Leg {
+    pub from: usize,
+    pub to: usize,
+    /// Mission time at which the leg starts, s.
+    pub start_s: f64,
+    pub method: TrajectoryMethod,
+    pub trajectory: Trajectory,
+}
+
+/// The gains the vehicle flies with: `L = 1/2 e'Pe` per operating point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerPlan {
+    pub q: DMatrix<f64>,
+    pub r: DMatrix<f64>,
+    pub m: DMatrix<f64>,
+    pub operating_points: Vec<OperatingGain>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperatingGain {
+    pub path_angle_rad: f64,
+    pub heading_rad: f64,
+    pub speed_mps: f64,
+    pub p: DMatrix<f64>,
+}
+
+/// Why a mission could not be compiled.
+#[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
+pub enum PlanError {
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Matrix(#[from] MatrixError),
+    #[error("leg `{from}` -> `{to}`: {source}")]
+    #[diagnostic(code(plan::leg))]
+    Leg {
+        from: String,
+        to: String,
+        #[source]
+        #[diagnostic_source]
+        source: GeometricError,
+    },
+    #[error("controller synthesis: {0}")]
+    #[diagnostic(
+        code(plan::controller),
+        help("the Riccati equation needs a stabilisable linearisation at every operating point; check the control block and the limits")
+    )]
+    Controller(#[from] SynthesisError),
+    #[error("inspection missions need the router, which is not part of `plan` yet")]
+    #[diagnostic(code(plan::routing_unavailable))]
+    RoutingUnavailable,
+}
+
+/// Compiles a checked mission (the plan stage's entry point).
+pub fn compile(mission: &Mission) -> Result<Plan, PlanError> {
+    let wind = WindField::new(&mission.wind);
+    let base = PlanNode {
+        name: mission.base.name.clone(),
+        role: NodeRole::Base,
+        config: mission.base.config,
+        dwell_s: mission.base.dwell_s,
+    };
+    let mut nodes = vec![base];
+    let (tours, reference) = match &mission.task {
+        Task::Track(track) => (Vec::new(), Some(track_reference(track))),
+        Task::Waypoints(points) => {
+            nodes.extend(points.iter().map(|p| node(p, NodeRole::Waypoint)));
+            (vec![waypoint_tour(mission, &nodes, &wind)?], None)
+        }
+        Task::Inspect(_) => return Err(PlanError::RoutingUnavailable),
+    };
+    let travel_time_s = if nodes.len() > 1 {
+        matrix::travel_times(mission, &matrix::mission_nodes(mission), &wind, 0.0)?
+    } else {
+        vec![vec![0.0]]
+    };
+    let samples: Vec<(f64, f64, f64)> = reference
+        .iter()
+        .chain(
+            tours
+                .iter()
+                .flat_map(|t| t.legs.iter().map(|l| &l.trajectory)),
+        )
+        .flat_map(|t| t.samples.iter())
+        .map(|s| (s.path_angle_rad, s.heading_rad, s.speed_mps))
+        .collect();
+    let controller = controller(mission, &samples)?;
+    Ok(Plan {
+        mission: mission.name.clone(),
+        vehicle: mission.vehicle.clone(),
+        nodes,
+        travel_time_s,
+        tours,
+        reference,
+        controller,
+        supervision: mission.supervision,
+    })
+}
+
+fn node(n: &ir::Node, role: NodeRole) -> PlanNode {
+    PlanNode {
+        name: n.name.clone(),
+        role,
+        config: n.config,
+        dwell_s: n.dwell_s,
+    }
+}
+
+/// The track's reference sampled every [`TRACK_SAMPLE_S`] and at each segment start.
+fn track_reference(track: &ir::Track) -> Trajectory {
+    let reference = TrackReference::new(track);
+    let end = reference.duration_s();
+    let mut times: Vec<f64> = (0..)
+        .map(|k| k as f64 * TRACK_SAMPLE_S)
+        .take_while(|t| *t < end)
+        .chain(reference.segment_starts_s())
+        .chain(std::iter::once(end))
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let samples = times
+        .into_iter()
+        .map(|t| {
+            let r = reference.at(t);
+            let s = r.state;
+            Sample {
+                t_s: t,
+                position_m: Vector3::new(s[0], s[1], s[2]),
+                path_angle_rad: s[3],
+                heading_rad: s[4],
+                speed_mps: s[5],
+                control: Vector3::new(r.rates[0], r.rates[1], r.rates[2]),
+            }
+        })
+        .collect();
+    Trajectory { samples }
+}
+
+/// The base then every waypoint in order, leg after leg.
+fn waypoint_tour(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    wind: &WindField,
+) -> Result<Tour, PlanError> {
+    let mut legs = Vec::with_capacity(nodes.len().saturating_sub(1));
+    let mut clock_s = 0.0;
+    for (from, to) in (0..nodes.len()).zip(1..nodes.len()) {
+        let problem = LegProblem {
+            from: nodes[from].config,
+            to: nodes[to].config,
+            limits: &mission.limits,
+            wind,
+            start_s: clock_s,
+            obstacles: &mission.obstacles,
+        };
+        let trajectory = geometric::plan(&problem).map_err(|source| PlanError::Leg {
+            from: nodes[from].name.clone(),
+            to: nodes[to].name.clone(),
+            source,
+        })?;
+        let leg = Leg {
+            from,
+            to,
+            start_s: clock_s,
+            method: TrajectoryMethod::Fast,
+            trajectory,
+        };
+        clock_s += leg.trajectory.duration_s() + nodes[to].dwell_s;
+        legs.push(leg);
+    }
+    Ok(Tour {
+        nodes: (0..nodes.len()).collect(),
+        legs,
+        flight_time_s: clock_s,
+    })
+}
+
+/// The controller gains (module doc).
+fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<ControllerPlan, PlanError> {
+    let c = &mission.control;
+    let diag = |d: &[f64]| DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(d));
+    let (r, operating_points) = match &mission.vehicle.kind {
+        VehicleKind::Airship(_) => {
+            let fallback = samples.first().copied().unwrap_or((0.0, 0.0, 1.0));
+            let law = synthesis::airship_law(mission, fallback)?;
+            let l = law.model.limits();
+            let m = |i: ir::Interval| i.min.abs().max(i.max.abs());
+            let umax = [
+                m(l.thrust_rate_n_per_s),
+                m(l.bank_rate_radps),
+                m(l.attack_rate_radps),
+            ];
+            let (gamma, chi, v) = c
+                .operating_points
+                .first()
+                .map_or(fallback, |o| (o.path_angle_rad, o.heading_rad, o.speed_mps));
+            let p = DMatrix::from_column_slice(9, 9, law.p.as_slice());
+            (
+                r_matrix(c.r_scale, &umax),
+                vec![OperatingGain {
+                    path_angle_rad: gamma,
+                    heading_rad: chi,
+                    speed_mps: v,
+                    p,
+                }],
+            )
+        }
+        VehicleKind::PointMass | VehicleKind::Quadrotor(_) => {
+            let law = synthesis::kinematic_law(mission, samples)?;
+            let l = &law.limits;
+            let m = |(lo, hi): (f64, f64)| lo.abs().max(hi.abs());
+            let umax = [m(l.climb_rate_radps), m(l.turn_rate_radps), m(l.accel_mps2)];
+            let points = law
+                .schedule
+                .points
+                .iter()
+                .map(|g| OperatingGain {
+                    path_angle_rad: g.path_angle_rad,
+                    heading_rad: g.heading_rad,
+                    speed_mps: g.speed_mps,
+                    p: DMatrix::from_column_slice(6, 6, g.p.as_slice()),
+                })
+                .collect();
+            (r_matrix(c.r_scale, &umax), points)
+        }
+    };
+    Ok(ControllerPlan {
+        q: diag(&c.q_diag),
+        r,
+        m: diag(&c.m_diag),
+        operating_points,
+    })
+}
+
+/// `R = R_scale diag(1 / u_max^2)` (thesis 4.32).
+fn r_matrix(r_scale: f64, umax: &[f64; 3]) -> DMatrix<f64> {
+    DMatrix::from_fn(3, 3, |i, j| {
+        if i == j {
+            r_scale / (umax[i] * umax[i])
+        } else {
+            0.0
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::trajectory::{verify, Tolerance};
+
+    fn compiled(source: &str) -> (Mission, Plan) {
+        let mission = crate::check_source(source).mission.expect("checks");
+        let plan = compile(&mission).expect("compiles");
+        (mission, plan)
+    }
+
+    #[test]
+    fn waypoint_missions_give_one_tour_of_valid_legs() {
+        for source in [
+            include_str!("../../missions/example-3-1.mission"),
+            include_str!("../../missions/updated-planning.mission"),
+            include_str!("../../missions/airship.mission"),
+        ] {
+            let (mission, plan) = compiled(source);
+            let wind = WindField::new(&mission.wind);
+            assert_eq!(plan.tours.len(), 1);
+            let tour = &plan.tours[0];
+            assert_eq!(tour.nodes, (0..plan.nodes.len()).collect::<Vec<_>>());
+            let mut clock = 0.0;
+            for leg in &tour.legs {
+                assert!((leg.start_s - clock).abs() < 1e-9);
+                let problem = LegProblem {
+                    from: plan.nodes[leg.from].config,
+                    to: plan.nodes[leg.to].config,
+                    limits: &mission.limits,
+                    wind: &wind,
+                    start_s: leg.start_s,
+                    obstacles: &mission.obstacles,
+                };
+                verify(&leg.trajectory, &problem, &Tolerance::default())
+                    .unwrap_or_else(|v| panic!("{}: {v}", mission.name));
+                clock += leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
+            }
+            assert!((tour.flight_time_s - clock).abs() < 1e-9);
+            let n = plan.nodes.len();
+            assert!(
+                plan.travel_time_s.len() == n && plan.travel_time_s.iter().all(|r| r.len() == n)
+            );
+            assert!(!plan.controller.operating_points.is_empty());
+        }
+    }
+
+    #[test]
+    fn track_references_step_at_segment_starts_and_keep_position_continuous() {
+        let (_, plan) = compiled(include_str!("../../missions/tracking-curved.mission"));
+        let r = plan.reference.expect("a reference");
+        assert!(r.samples.windows(2).all(|w| w[1].t_s > w[0].t_s));
+        // Largest distance between consecutive samples: at most the fastest speed (13 m/s)
+        // times the sampling period.
+        let worst = r
+            .samples
+            .windows(2)
+            .map(|w| (w[1].position_m - w[0].position_m).norm() / (w[1].t_s - w[0].t_s))
+            .fold(0.0, f64::max);
+        assert!(worst <= 13.0 + 1e-9, "{worst}");
+        assert!((r.duration_s() - 1200.0).abs() < 1e-9);
+    }
+}
