@@ -357,3 +357,54 @@ fn limits_without_both_turn_directions_are_refused() {
     let err = leg_time(&problem(from, from, &limits, &calm, &obstacles));
     assert!(matches!(err, Err(GeometricError::UnsupportedLimits { .. })));
 }
+
+#[derive(serde::Deserialize)]
+struct Reference {
+    pairs: Vec<ReferencePair>,
+}
+
+#[derive(serde::Deserialize)]
+#[allow(non_snake_case)]
+struct ReferencePair {
+    chi0: f64,
+    V0: f64,
+    xf: f64,
+    yf: f64,
+    chif: f64,
+    Vf: f64,
+    T_opt: f64,
+}
+
+#[test]
+fn random_pairs_are_within_10_percent_of_the_optimum_in_the_median() {
+    // 200 random planar pairs with their minimum times from the CasADi peer (S3, see the
+    // file's `source`). Print the figures with `-- --nocapture`.
+    let text = include_str!("../../../tests/data/trajectory/random-pairs.json");
+    let reference: Reference = serde_json::from_str(text).unwrap();
+    let limits = planar_limits(20.0);
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let mut ratios: Vec<f64> = reference
+        .pairs
+        .iter()
+        .map(|r| {
+            let from = config(0.0, 0.0, 0.0, 0.0, r.chi0, r.V0);
+            let to = config(r.xf, r.yf, 0.0, 0.0, r.chif, r.Vf);
+            let traj = planned(&problem(from, to, &limits, &calm, &obstacles));
+            traj.duration_s() / r.T_opt
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    let median = 0.5 * (ratios[99] + ratios[100]);
+    let p90 = ratios[179];
+    eprintln!(
+        "fast / optimal time over {} pairs: min {:.4}, median {median:.4}, 90th percentile {p90:.4}, max {:.4}",
+        ratios.len(),
+        ratios[0],
+        ratios[ratios.len() - 1]
+    );
+    // The peer's optimum is a collocation solution (HS N = 100, within ~1e-3 relative of the
+    // continuous optimum): a ratio can dip that far below 1, no further.
+    assert!(ratios[0] > 0.99, "{}", ratios[0]);
+    assert!(median <= 1.10, "{median}");
+}
