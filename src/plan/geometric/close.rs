@@ -20,15 +20,20 @@ pub fn leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Option<
     if let Some(p) = best_leg(env, q0, qf, search) {
         return Some(p);
     }
+    let wide = Search {
+        all_turn_pairs: true,
+        ..*search
+    };
+    if !search.all_turn_pairs {
+        if let Some(p) = best_leg(env, q0, qf, &wide) {
+            return Some(p);
+        }
+    }
     let radius_m = env.speed_max_mps / env.turn_left_radps.min(-env.turn_right_radps);
     let slowest = env.accel_up_mps2.min(-env.accel_down_mps2);
     let v2 = env.speed_max_mps * env.speed_max_mps - env.speed_min_mps * env.speed_min_mps;
     let reach_m = 4.0 * radius_m + v2 / slowest + 1.0;
     let mut best: Option<(f64, Path2)> = None;
-    let wide = Search {
-        all_turn_pairs: true,
-        ..*search
-    };
     for beta in [0.0, FRAC_PI_2, -FRAC_PI_2, PI] {
         let heading = q0[2] + beta;
         let mid = [

@@ -37,13 +37,16 @@ pub struct Search {
     pub family: Option<usize>,
 }
 
-/// Number of combinations: 4 turn pairs x 2 initial ramps x 2 final ramps x 2 windings.
-pub const FAMILIES: usize = 32;
+/// The spiral variants tried at each end.
+const RAMPS: [Ramp; 3] = [Ramp::Hold, Ramp::Fast, Ramp::Slow];
+
+/// Number of combinations: 4 turn pairs x 3 initial ramps x 3 final ramps x 2 windings.
+pub const FAMILIES: usize = 72;
 
 impl Default for Search {
     fn default() -> Self {
         Search {
-            all_turn_pairs: true,
+            all_turn_pairs: false,
             extra_windings: 1,
             grid: 16,
             family: None,
@@ -54,6 +57,8 @@ impl Default for Search {
 /// The fastest spiral-tangent-spiral leg from `q0` to `qf`, or `None` when no combination has a
 /// common tangent long enough for its speed change.
 pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Option<Path2> {
+    #[cfg(test)]
+    LEGS.with(|c| c.set(c.get() + 1));
     let s1 = direction_of_turn(q0, (qf[0], qf[1]));
     let s2 = direction_of_turn(qf, (q0[0], q0[1]));
     let pairs = [(s1, s2), (s1, -s2), (-s1, s2), (-s1, -s2)];
@@ -68,9 +73,9 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
     let mut best: Option<(f64, Path2)> = None;
     let mut family = 0;
     for &(d1, d2) in &pairs[..n_pairs] {
-        for r1 in [Ramp::Fast, Ramp::Slow] {
+        for r1 in RAMPS {
             let si = Spiral::initial(env, q0, rate(d1), r1);
-            for r2 in [Ramp::Fast, Ramp::Slow] {
+            for r2 in RAMPS {
                 let sf = Spiral::terminal(env, qf, rate(d2), r2);
                 for m in 0..=search.extra_windings.min(1) {
                     family += 1;
@@ -83,12 +88,43 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
                     if best.as_ref().is_some_and(|(t, _)| loop_s >= *t) {
                         continue;
                     }
-                    combination(env, &si, &sf, f64::from(m), search.grid, &mut best);
+                    let tangent = Tangent {
+                        si: &si,
+                        sf: &sf,
+                        chi0: q0[2],
+                        chif: qf[2],
+                        winding: f64::from(m),
+                    };
+                    if best
+                        .as_ref()
+                        .is_some_and(|(t, _)| tangent.least_turn_time() >= *t)
+                    {
+                        continue;
+                    }
+                    combination(env, &tangent, search.grid, &mut best);
                 }
             }
         }
     }
     best.map(|(_, p)| p)
+}
+
+#[cfg(test)]
+thread_local! { pub static EVALS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) }; pub static LEGS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) }; }
+
+/// `x mod 2 pi` in [0, 2 pi) without `fmod` for the moderate angles met here (a few turns).
+fn wrap_tau(x: f64) -> f64 {
+    let mut y = x;
+    for _ in 0..4 {
+        if y >= TAU {
+            y -= TAU;
+        } else if y < 0.0 {
+            y += TAU;
+        } else {
+            return y;
+        }
+    }
+    y.rem_euclid(TAU)
 }
 
 /// The tangent equation of one combination at `theta`.
@@ -118,15 +154,37 @@ impl Tangent<'_> {
     /// (t1, t2, psi) for `theta`.
     fn times(&self, theta: f64) -> (f64, f64, f64) {
         let psi = self.chi0 + self.s1() * theta;
-        let phi = (self.s2() * (self.chif - psi)).rem_euclid(TAU) + TAU * self.winding;
+        let phi = wrap_tau(self.s2() * (self.chif - psi)) + TAU * self.winding;
         let t1 = theta / self.si.turn_rate_radps().abs();
         let t2 = phi / self.sf.turn_rate_radps().abs();
         (t1, t2, psi)
     }
 
+    /// The least of t1 + t2 over theta in [0, 2 pi]: piecewise linear in theta, so at an end or
+    /// where phi wraps (phi = 2 pi m there).
+    fn least_turn_time(&self) -> f64 {
+        let wrap = (self.s1() * (self.chif - self.chi0)).rem_euclid(TAU);
+        let at_wrap = wrap / self.si.turn_rate_radps().abs()
+            + TAU * self.winding / self.sf.turn_rate_radps().abs();
+        self.turn_time(0.0).min(self.turn_time(TAU)).min(at_wrap)
+    }
+
+    /// t1 + t2 at `theta`: the time spent turning, a lower bound of the leg's time.
+    fn turn_time(&self, theta: f64) -> f64 {
+        let (t1, t2, _) = self.times(theta);
+        t1 + t2
+    }
+
     fn at(&self, theta: f64) -> (At, (f64, f64, f64), (f64, f64, f64)) {
-        let (t1, t2, psi) = self.times(theta);
-        let (s, c) = psi.sin_cos();
+        let (_, _, psi) = self.times(theta);
+        self.at_sc(theta, psi.sin_cos())
+    }
+
+    /// [`Self::at`] given (sin, cos) of the tangent heading psi.
+    fn at_sc(&self, theta: f64, (s, c): (f64, f64)) -> (At, (f64, f64, f64), (f64, f64, f64)) {
+        #[cfg(test)]
+        EVALS.with(|c| c.set(c.get() + 1));
+        let (t1, t2, _) = self.times(theta);
         let p1 = self.si.free_end_fast(t1, s, c);
         let p2 = self.sf.free_end_fast(t2, s, c);
         let (dx, dy) = (p2.0 - p1.0, p2.1 - p1.1);
@@ -139,39 +197,34 @@ impl Tangent<'_> {
     }
 }
 
-fn combination(
-    env: &Envelope,
-    si: &Spiral,
-    sf: &Spiral,
-    winding: f64,
-    grid: usize,
-    best: &mut Option<(f64, Path2)>,
-) {
-    let tangent = Tangent {
-        si,
-        sf,
-        chi0: si.anchor()[2],
-        chif: sf.anchor()[2],
-        winding,
-    };
+fn combination(env: &Envelope, tangent: &Tangent, grid: usize, best: &mut Option<(f64, Path2)>) {
     let grid = grid.max(2);
     let step = TAU / grid as f64;
     let mut prev_theta = 0.0;
-    let mut prev = tangent.at(0.0).0;
+    let mut sc = tangent.chi0.sin_cos();
+    let mut prev = tangent.at_sc(0.0, sc).0;
     if prev.cross == 0.0 {
-        finish(env, &tangent, 0.0, best);
+        finish(env, tangent, 0.0, best);
     }
+    // psi advances by s1 * step per grid point: rotate (sin, cos) instead of recomputing them
+    // (16 rotations drift by ~1e-15, and roots are refined with exact sines anyway).
+    let (ds, dc) = (tangent.s1() * step).sin_cos();
     for j in 1..=grid {
         let theta = step * j as f64;
-        let cur = tangent.at(theta).0;
+        sc = (sc.0 * dc + sc.1 * ds, sc.1 * dc - sc.0 * ds);
+        let cur = tangent.at_sc(theta, sc).0;
         // phi is continuous between grid points unless it wrapped (a jump of about 2 pi).
         let continuous = (cur.phi - prev.phi).abs() < std::f64::consts::PI;
-        if continuous && (cur.cross == 0.0 || prev.cross * cur.cross < 0.0) {
+        // t1 + t2 is linear in theta between grid points (phi continuous), so its smaller end
+        // value bounds every leg from this bracket from below: skip brackets that cannot win.
+        let turns_s = (tangent.turn_time(prev_theta)).min(tangent.turn_time(theta));
+        let promising = best.as_ref().is_none_or(|(t, _)| turns_s < *t);
+        if promising && continuous && (cur.cross == 0.0 || prev.cross * cur.cross < 0.0) {
             // Only tangents flown forward are legs; a root whose ends both point backward
             // cannot be one.
             if cur.along >= 0.0 || prev.along >= 0.0 {
-                let root = illinois(&tangent, prev_theta, prev.cross, theta, cur.cross);
-                finish(env, &tangent, root, best);
+                let root = illinois(tangent, prev_theta, prev.cross, theta, cur.cross);
+                finish(env, tangent, root, best);
             }
         }
         prev = cur;

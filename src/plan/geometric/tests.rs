@@ -391,9 +391,23 @@ fn random_pairs_are_within_10_percent_of_the_optimum_in_the_median() {
             let from = config(0.0, 0.0, 0.0, 0.0, r.chi0, r.V0);
             let to = config(r.xf, r.yf, 0.0, 0.0, r.chif, r.Vf);
             let traj = planned(&problem(from, to, &limits, &calm, &obstacles));
+            if std::env::var("GEO_DEBUG").is_ok() && traj.duration_s() / r.T_opt > 1.5 {
+                eprintln!(
+                    "{:.3} fast {:.3} opt {:.3} pieces {:?}",
+                    traj.duration_s() / r.T_opt,
+                    traj.duration_s(),
+                    r.T_opt,
+                    (r.chi0, r.V0, r.xf, r.yf, r.chif, r.Vf)
+                );
+            }
             traj.duration_s() / r.T_opt
         })
         .collect();
+    eprintln!(
+        "evals {} best_leg calls {}",
+        super::tangent::EVALS.with(|c| c.get()),
+        super::tangent::LEGS.with(|c| c.get())
+    );
     ratios.sort_by(f64::total_cmp);
     let median = 0.5 * (ratios[99] + ratios[100]);
     let p90 = ratios[179];

@@ -29,6 +29,9 @@ pub enum Ramp {
     Fast,
     /// Toward V_min (S_i^dec, and S_f^acc which accelerates from V_min).
     Slow,
+    /// No ramp: a circle arc at the anchor's speed (beyond the thesis: the Dubins circle, which
+    /// turns tighter than the V_max ramp without the detour through V_min).
+    Hold,
 }
 
 /// A spiral: at most two pieces (the ramp, then the circle at the bound), anchored at one end.
@@ -63,6 +66,7 @@ impl Spiral {
         let bound = match ramp {
             Ramp::Fast => env.speed_max_mps,
             Ramp::Slow => env.speed_min_mps,
+            Ramp::Hold => anchor[3],
         };
         // Forward in time the initial spiral goes anchor speed -> bound; the final one
         // bound -> anchor speed. `a` is the forward acceleration either way.

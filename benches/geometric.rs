@@ -1,0 +1,116 @@
+//! `cargo bench --bench geometric`: legs per second of the fast generator on random planar
+//! pairs of the peer's S3 distribution (V in [0.01, 1] m/s, chi-dot in +-20 deg/s, V-dot in
+//! +-0.12 m/s^2; start at the origin, target in [-10, 10]^2 m, speeds in [0.05, 1] m/s, headings
+//! uniform), calm air, no obstacles. Target: at least 100,000 legs/s on one core for
+//! `leg_time` (the travel-time matrix).
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use missionc::ir::{Configuration, Interval, Limits, Obstacles};
+use missionc::plan::geometric::{leg_time_with, plan, Options};
+use missionc::plan::LegProblem;
+use missionc::wind::WindField;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+use std::hint::black_box;
+
+/// xorshift64* (as `src/testing.rs`, which is test-only): uniform in [0, 1).
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+fn pairs(n: usize) -> Vec<(Configuration, Configuration)> {
+    let mut rng = Rng(7);
+    let mut c = |x: f64, y: f64, rng: &mut Rng| Configuration {
+        position_m: Vector3::new(x, y, 0.0),
+        path_angle_rad: 0.0,
+        heading_rad: rng.range(-PI, PI).rem_euclid(2.0 * PI),
+        speed_mps: rng.range(0.05, 1.0),
+    };
+    (0..n)
+        .map(|_| {
+            let from = c(0.0, 0.0, &mut rng);
+            let (x, y) = (rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
+            (from, c(x, y, &mut rng))
+        })
+        .collect()
+}
+
+fn bench_legs(c: &mut Criterion) {
+    let limits = Limits {
+        speed_mps: Interval {
+            min: 0.01,
+            max: 1.0,
+        },
+        vertical: None,
+        turn_rate_radps: Interval {
+            min: -20f64.to_radians(),
+            max: 20f64.to_radians(),
+        },
+        accel_mps2: Interval {
+            min: -0.12,
+            max: 0.12,
+        },
+        span: Default::default(),
+    };
+    let wind = WindField::constant(Vector3::zeros());
+    let obstacles = Obstacles {
+        clearance_m: 0.0,
+        items: Vec::new(),
+    };
+    let legs = pairs(1000);
+    let problem = |(from, to): &(Configuration, Configuration)| LegProblem {
+        from: *from,
+        to: *to,
+        limits: &limits,
+        wind: &wind,
+        start_s: 0.0,
+        obstacles: &obstacles,
+    };
+    let mut group = c.benchmark_group("geometric");
+    group.throughput(Throughput::Elements(legs.len() as u64));
+    let thesis = Options::default();
+    let mut exhaustive = Options::default();
+    exhaustive.search.all_turn_pairs = true;
+    for (name, options) in [
+        (
+            "leg_time, Appendix A turns, 1000 random planar pairs",
+            thesis,
+        ),
+        (
+            "leg_time, all four turn pairs, 1000 random planar pairs",
+            exhaustive,
+        ),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                for pair in &legs {
+                    let _ = black_box(leg_time_with(black_box(&problem(pair)), &options));
+                }
+            })
+        });
+    }
+    group.bench_function(
+        "plan (samples every 0.1 s), 1000 random planar pairs",
+        |b| {
+            b.iter(|| {
+                for pair in &legs {
+                    let _ = black_box(plan(black_box(&problem(pair))));
+                }
+            })
+        },
+    );
+    group.finish();
+}
+
+criterion_group!(benches, bench_legs);
+criterion_main!(benches);
