@@ -57,8 +57,6 @@ impl Default for Search {
 /// The fastest spiral-tangent-spiral leg from `q0` to `qf`, or `None` when no combination has a
 /// common tangent long enough for its speed change.
 pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Option<Path2> {
-    #[cfg(test)]
-    LEGS.with(|c| c.set(c.get() + 1));
     let s1 = direction_of_turn(q0, (qf[0], qf[1]));
     let s2 = direction_of_turn(qf, (q0[0], q0[1]));
     let pairs = [(s1, s2), (s1, -s2), (-s1, s2), (-s1, -s2)];
@@ -108,9 +106,6 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
     }
     best.map(|(_, p)| p)
 }
-
-#[cfg(test)]
-thread_local! { pub static EVALS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) }; pub static LEGS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) }; }
 
 /// `x mod 2 pi` in [0, 2 pi) without `fmod` for the moderate angles met here (a few turns).
 fn wrap_tau(x: f64) -> f64 {
@@ -182,8 +177,6 @@ impl Tangent<'_> {
 
     /// [`Self::at`] given (sin, cos) of the tangent heading psi.
     fn at_sc(&self, theta: f64, (s, c): (f64, f64)) -> (At, (f64, f64, f64), (f64, f64, f64)) {
-        #[cfg(test)]
-        EVALS.with(|c| c.set(c.get() + 1));
         let (t1, t2, _) = self.times(theta);
         let p1 = self.si.free_end_fast(t1, s, c);
         let p2 = self.sf.free_end_fast(t2, s, c);
@@ -233,10 +226,11 @@ fn combination(env: &Envelope, tangent: &Tangent, grid: usize, best: &mut Option
 }
 
 /// Illinois regula falsi on `cross` over a bracket `[a, b]` (opposite signs or a zero end),
-/// to a cross-track residual of 1e-12 m (far below the 1e-6 m boundary tolerance).
+/// to a cross-track residual of 1e-10 m (the miss at the target; the boundary tolerance is
+/// 1e-6 m).
 fn illinois(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, mut fb: f64) -> f64 {
     for _ in 0..100 {
-        if fb == 0.0 || fb.abs() < 1e-12 || (b - a).abs() <= 1e-15 * (1.0 + b.abs()) {
+        if fb == 0.0 || fb.abs() < 1e-10 || (b - a).abs() <= 1e-15 * (1.0 + b.abs()) {
             return b;
         }
         let c = b - fb * (b - a) / (fb - fa);

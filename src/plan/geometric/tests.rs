@@ -120,6 +120,7 @@ fn thesis_example_3_1_takes_about_15_s() {
     );
     let traj = planned(&p);
     let t = traj.duration_s();
+    eprintln!("Example 3.1: {t} s, {} samples", traj.samples.len());
     // The optimum is 14.6838 s (peer S2, Hermite-Simpson N = 100/200, to about 1e-4 s); the
     // thesis's sub-optimal trajectory about 15 s. Here the spiral-tangent-spiral leg with the
     // saturating spirals is the optimum's structure: no faster than the optimum less the
@@ -262,6 +263,7 @@ fn thesis_tables_3_7_3_8_climb_in_3d() {
     for wind in [0.0, 0.3, 1.5, -1.5] {
         let field = WindField::constant(Vector3::new(wind, 0.0, 0.0));
         let traj = planned(&problem(from, to, &limits, &field, &obstacles));
+        eprintln!("S1, Wx = {wind} m/s: {} s", traj.duration_s());
         // 16.4115 s is the analytic lower bound of any wind (peer README).
         assert!(traj.duration_s() > 16.41, "{}", traj.duration_s());
     }
@@ -375,10 +377,8 @@ struct ReferencePair {
     T_opt: f64,
 }
 
-#[test]
-fn random_pairs_are_within_10_percent_of_the_optimum_in_the_median() {
-    // 200 random planar pairs with their minimum times from the CasADi peer (S3, see the
-    // file's `source`). Print the figures with `-- --nocapture`.
+/// Sorted fast / optimal time ratios over the reference pairs, each leg checked.
+fn reference_ratios(options: &Options) -> Vec<f64> {
     let text = include_str!("../../../tests/data/trajectory/random-pairs.json");
     let reference: Reference = serde_json::from_str(text).unwrap();
     let limits = planar_limits(20.0);
@@ -390,35 +390,39 @@ fn random_pairs_are_within_10_percent_of_the_optimum_in_the_median() {
         .map(|r| {
             let from = config(0.0, 0.0, 0.0, 0.0, r.chi0, r.V0);
             let to = config(r.xf, r.yf, 0.0, 0.0, r.chif, r.Vf);
-            let traj = planned(&problem(from, to, &limits, &calm, &obstacles));
-            if std::env::var("GEO_DEBUG").is_ok() && traj.duration_s() / r.T_opt > 1.5 {
-                eprintln!(
-                    "{:.3} fast {:.3} opt {:.3} pieces {:?}",
-                    traj.duration_s() / r.T_opt,
-                    traj.duration_s(),
-                    r.T_opt,
-                    (r.chi0, r.V0, r.xf, r.yf, r.chif, r.Vf)
-                );
-            }
+            let p = problem(from, to, &limits, &calm, &obstacles);
+            let traj = plan_with(&p, options).unwrap();
+            assert!(verify(&traj, &p, &Tolerance::default()).is_ok());
             traj.duration_s() / r.T_opt
         })
         .collect();
-    eprintln!(
-        "evals {} best_leg calls {}",
-        super::tangent::EVALS.with(|c| c.get()),
-        super::tangent::LEGS.with(|c| c.get())
-    );
     ratios.sort_by(f64::total_cmp);
-    let median = 0.5 * (ratios[99] + ratios[100]);
-    let p90 = ratios[179];
-    eprintln!(
-        "fast / optimal time over {} pairs: min {:.4}, median {median:.4}, 90th percentile {p90:.4}, max {:.4}",
-        ratios.len(),
-        ratios[0],
-        ratios[ratios.len() - 1]
-    );
-    // The peer's optimum is a collocation solution (HS N = 100, within ~1e-3 relative of the
-    // continuous optimum): a ratio can dip that far below 1, no further.
-    assert!(ratios[0] > 0.99, "{}", ratios[0]);
-    assert!(median <= 1.10, "{median}");
+    ratios
+}
+
+#[test]
+fn random_pairs_are_within_10_percent_of_the_optimum_in_the_median() {
+    // 200 random planar pairs with their minimum times from the CasADi peer (S3, see the
+    // file's `source`). Print the figures with `-- --nocapture`.
+    let mut exhaustive = Options::default();
+    exhaustive.search.all_turn_pairs = true;
+    for (name, options) in [
+        ("Appendix A turns", Options::default()),
+        ("all turn pairs", exhaustive),
+    ] {
+        let ratios = reference_ratios(&options);
+        let n = ratios.len();
+        let median = 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+        eprintln!(
+            "{name}: fast / optimal time over {n} pairs: min {:.4}, median {median:.4}, \
+             90th percentile {:.4}, max {:.4}",
+            ratios[0],
+            ratios[n * 9 / 10 - 1],
+            ratios[n - 1]
+        );
+        // The peer's optimum is a collocation solution (HS N = 100, within ~1e-3 relative of
+        // the continuous optimum): a ratio can dip that far below 1, no further.
+        assert!(ratios[0] > 0.99, "{}", ratios[0]);
+        assert!(median <= 1.10, "{median}");
+    }
 }
