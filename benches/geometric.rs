@@ -30,7 +30,7 @@ impl Rng {
 
 fn pairs(n: usize) -> Vec<(Configuration, Configuration)> {
     let mut rng = Rng(7);
-    let mut c = |x: f64, y: f64, rng: &mut Rng| Configuration {
+    let c = |x: f64, y: f64, rng: &mut Rng| Configuration {
         position_m: Vector3::new(x, y, 0.0),
         path_angle_rad: 0.0,
         heading_rad: rng.range(-PI, PI).rem_euclid(2.0 * PI),

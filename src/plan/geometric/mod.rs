@@ -101,16 +101,21 @@ impl Envelope {
             turn_left_radps: l.turn_rate_radps.max,
             turn_right_radps: l.turn_rate_radps.min,
         };
-        let what = if !(e.speed_min_mps > 0.0 && e.speed_max_mps >= e.speed_min_mps)
-            || !e.speed_max_mps.is_finite()
+        let what = if !(e.speed_min_mps > 0.0
+            && e.speed_max_mps >= e.speed_min_mps
+            && e.speed_max_mps.is_finite())
         {
             Some("speed must be a positive range")
-        } else if !(e.accel_up_mps2 > 0.0 && e.accel_down_mps2 < 0.0)
-            || !(e.accel_up_mps2.is_finite() && e.accel_down_mps2.is_finite())
+        } else if !(e.accel_up_mps2 > 0.0
+            && e.accel_down_mps2 < 0.0
+            && e.accel_up_mps2.is_finite()
+            && e.accel_down_mps2.is_finite())
         {
             Some("accel must contain 0 strictly")
-        } else if !(e.turn_left_radps > 0.0 && e.turn_right_radps < 0.0)
-            || !(e.turn_left_radps.is_finite() && e.turn_right_radps.is_finite())
+        } else if !(e.turn_left_radps > 0.0
+            && e.turn_right_radps < 0.0
+            && e.turn_left_radps.is_finite()
+            && e.turn_right_radps.is_finite())
         {
             Some("turn_rate must contain 0 strictly")
         } else {

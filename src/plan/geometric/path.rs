@@ -67,7 +67,7 @@ impl Path2 {
     /// Appends a piece; pieces of zero (or negative, from rounding) duration are dropped.
     /// `false` when the path is full.
     pub fn push(&mut self, piece: Piece) -> bool {
-        if !(piece.duration_s > 0.0) {
+        if piece.duration_s.is_nan() || piece.duration_s <= 0.0 {
             return true;
         }
         match self.pieces.get_mut(self.len) {
@@ -87,7 +87,11 @@ impl Path2 {
 
     /// Inserts a piece before index `at` (at most `len`).
     pub fn insert(&mut self, at: usize, piece: Piece) -> bool {
-        if self.len >= MAX_PIECES || at > self.len || !(piece.duration_s > 0.0) {
+        if self.len >= MAX_PIECES
+            || at > self.len
+            || piece.duration_s.is_nan()
+            || piece.duration_s <= 0.0
+        {
             return piece.duration_s <= 0.0;
         }
         self.pieces.copy_within(at..self.len, at + 1);

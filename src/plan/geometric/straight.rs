@@ -24,7 +24,7 @@ use super::Envelope;
 pub fn fastest(env: &Envelope, distance_m: f64, v1_mps: f64, v2_mps: f64) -> Option<[Piece; 3]> {
     let (up, down) = (env.accel_up_mps2, -env.accel_down_mps2);
     let vmax = env.speed_max_mps;
-    if !(distance_m >= 0.0) {
+    if distance_m.is_nan() || distance_m < 0.0 {
         return None;
     }
     let d_acc = (vmax * vmax - v1_mps * v1_mps) / (2.0 * up);
@@ -96,7 +96,7 @@ mod tests {
     #[test]
     fn short_segment_accelerates_then_decelerates_to_the_distance() {
         let p = fastest(&env(), 2.0, 0.1, 0.02).unwrap_or_default();
-        assert_eq!(p[1].duration_s, 0.0);
+        assert!(p[1].duration_s.abs() < 1e-300);
         let e = flown(&p, 0.1);
         // Peak from the closed form; the flown distance recomputes it: rounding ~1e-15 * 10.
         assert!(

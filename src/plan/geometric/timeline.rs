@@ -33,12 +33,12 @@ pub struct Cell {
 
 const GL_X: [f64; 4] = [
     0.183_434_642_495_649_8,
-    0.525_532_409_916_329_0,
+    0.525_532_409_916_329,
     0.796_666_477_413_626_7,
     0.960_289_856_497_536_3,
 ];
 const GL_W: [f64; 4] = [
-    0.362_683_783_378_362_0,
+    0.362_683_783_378_362,
     0.313_706_645_877_887_3,
     0.222_381_034_453_374_5,
     0.101_228_536_290_376_3,
@@ -73,7 +73,7 @@ impl Leg {
             }
             cut.sort_by(f64::total_cmp);
             for end in cut.into_iter().chain([piece.duration_s]) {
-                if !(end > tau_done) || end > piece.duration_s {
+                if end <= tau_done || end.is_nan() || end > piece.duration_s {
                     continue;
                 }
                 let start = propagate(&q, piece, tau_done);

@@ -175,8 +175,8 @@ mod tests {
         // Thesis Example 3.1, Step 1: S_i turns left, S_f turns right.
         let q0 = [0.0, 0.0, 0.0, 0.1];
         let qf = [5.0, 5.0, 0.0, 0.02];
-        assert_eq!(direction_of_turn(&q0, (qf[0], qf[1])), 1.0);
-        assert_eq!(direction_of_turn(&qf, (q0[0], q0[1])), -1.0);
+        assert!(direction_of_turn(&q0, (qf[0], qf[1])) > 0.0);
+        assert!(direction_of_turn(&qf, (q0[0], q0[1])) < 0.0);
     }
 
     #[test]

@@ -208,7 +208,7 @@ pub fn design_with_loops(
     let fits = |k: u32| design(v, vmax, g0, gf, dz_m, total_m + f64::from(k) * loop_m);
     let mut hi = 1u32;
     while fits(hi).is_none() {
-        if hi >= 1 << 20 || !(loop_m > 0.0) {
+        if hi >= 1 << 20 || loop_m.is_nan() || loop_m <= 0.0 {
             return Err(GeometricError::AltitudeUnreachable { dz_m });
         }
         hi *= 2;
