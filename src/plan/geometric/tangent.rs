@@ -202,8 +202,15 @@ fn combination(env: &Envelope, tangent: &Tangent, grid: usize, best: &mut Option
     // psi advances by s1 * step per grid point: rotate (sin, cos) instead of recomputing them
     // (16 rotations drift by ~1e-15, and roots are refined with exact sines anyway).
     let (ds, dc) = (tangent.s1() * step).sin_cos();
+    // t1 = theta / |w1| alone bounds the leg's time: beyond theta_max no bracket can win.
+    let theta_max = best
+        .as_ref()
+        .map_or(f64::INFINITY, |(t, _)| t * tangent.si.turn_rate_radps().abs());
     for j in 1..=grid {
         let theta = step * j as f64;
+        if prev_theta > theta_max {
+            break;
+        }
         sc = (sc.0 * dc + sc.1 * ds, sc.1 * dc - sc.0 * ds);
         let cur = tangent.at_sc(theta, sc).0;
         // phi is continuous between grid points unless it wrapped (a jump of about 2 pi).
