@@ -73,6 +73,8 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
     for &(d1, d2) in &pairs[..n_pairs] {
         for r1 in RAMPS {
             let si = Spiral::initial(env, q0, rate(d1), r1);
+            // The initial spiral's grid points are shared by every final spiral.
+            let grid = initial_grid(&si, q0[2], d1, search.grid);
             for r2 in RAMPS {
                 let sf = Spiral::terminal(env, qf, rate(d2), r2);
                 for m in 0..=search.extra_windings.min(1) {
@@ -92,6 +94,8 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
                         chi0: q0[2],
                         chif: qf[2],
                         winding: f64::from(m),
+                        inv_w1: 1.0 / si.turn_rate_radps().abs(),
+                        inv_w2: 1.0 / sf.turn_rate_radps().abs(),
                     };
                     if best
                         .as_ref()
@@ -99,7 +103,7 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
                     {
                         continue;
                     }
-                    combination(env, &tangent, search.grid, &mut best);
+                    combination(env, &tangent, &grid, &mut best);
                 }
             }
         }
@@ -129,6 +133,9 @@ struct Tangent<'a> {
     chi0: f64,
     chif: f64,
     winding: f64,
+    /// 1 / |w1| and 1 / |w2|.
+    inv_w1: f64,
+    inv_w2: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -150,8 +157,8 @@ impl Tangent<'_> {
     fn times(&self, theta: f64) -> (f64, f64, f64) {
         let psi = self.chi0 + self.s1() * theta;
         let phi = wrap_tau(self.s2() * (self.chif - psi)) + TAU * self.winding;
-        let t1 = theta / self.si.turn_rate_radps().abs();
-        let t2 = phi / self.sf.turn_rate_radps().abs();
+        let t1 = theta * self.inv_w1;
+        let t2 = phi * self.inv_w2;
         (t1, t2, psi)
     }
 
@@ -177,8 +184,23 @@ impl Tangent<'_> {
 
     /// [`Self::at`] given (sin, cos) of the tangent heading psi.
     fn at_sc(&self, theta: f64, (s, c): (f64, f64)) -> (At, (f64, f64, f64), (f64, f64, f64)) {
-        let (t1, t2, _) = self.times(theta);
-        let p1 = self.si.free_end_fast(t1, s, c);
+        let p1 = self.si.free_end_fast(theta * self.inv_w1, s, c);
+        let (at, p2) = self.with_p1(theta, (s, c), p1);
+        (at, p1, p2)
+    }
+
+    /// [`Self::at`] given psi's (sin, cos) and the initial spiral's free end.
+    fn at_p1(&self, theta: f64, sc: (f64, f64), p1: (f64, f64, f64)) -> At {
+        self.with_p1(theta, sc, p1).0
+    }
+
+    fn with_p1(
+        &self,
+        theta: f64,
+        (s, c): (f64, f64),
+        p1: (f64, f64, f64),
+    ) -> (At, (f64, f64, f64)) {
+        let (_, t2, _) = self.times(theta);
         let p2 = self.sf.free_end_fast(t2, s, c);
         let (dx, dy) = (p2.0 - p1.0, p2.1 - p1.1);
         let at = At {
@@ -186,38 +208,65 @@ impl Tangent<'_> {
             along: c * dx + s * dy,
             phi: t2 * self.sf.turn_rate_radps().abs(),
         };
-        (at, p1, p2)
+        (at, p2)
     }
 }
 
-fn combination(env: &Envelope, tangent: &Tangent, grid: usize, best: &mut Option<(f64, Path2)>) {
-    let grid = grid.max(2);
-    let step = TAU / grid as f64;
-    let mut prev_theta = 0.0;
-    let mut sc = tangent.chi0.sin_cos();
-    let mut prev = tangent.at_sc(0.0, sc).0;
+/// Largest grid (intervals over theta).
+const MAX_GRID: usize = 64;
+
+/// One grid point of an initial spiral: theta, (sin, cos) of psi, and the free end (x, y, V).
+type GridPoint = (f64, (f64, f64), (f64, f64, f64));
+
+/// The initial spiral at `grid` + 1 angles evenly spaced over [0, 2 pi]. psi advances by
+/// `s1 * step` per point: (sin, cos) are rotated instead of recomputed (64 rotations drift by
+/// ~1e-14, and roots are refined with exact sines anyway).
+fn initial_grid(
+    si: &Spiral,
+    chi0: f64,
+    s1: f64,
+    grid: usize,
+) -> ([GridPoint; MAX_GRID + 1], usize) {
+    let n = grid.clamp(2, MAX_GRID);
+    let step = TAU / n as f64;
+    let inv_w1 = 1.0 / si.turn_rate_radps().abs();
+    let (ds, dc) = (s1 * step).sin_cos();
+    let mut sc = chi0.sin_cos();
+    let mut points = [(0.0, (0.0, 0.0), (0.0, 0.0, 0.0)); MAX_GRID + 1];
+    for (j, point) in points.iter_mut().enumerate().take(n + 1) {
+        let theta = step * j as f64;
+        *point = (theta, sc, si.free_end_fast(theta * inv_w1, sc.0, sc.1));
+        sc = (sc.0 * dc + sc.1 * ds, sc.1 * dc - sc.0 * ds);
+    }
+    (points, n)
+}
+
+fn combination(
+    env: &Envelope,
+    tangent: &Tangent,
+    (points, n): &([GridPoint; MAX_GRID + 1], usize),
+    best: &mut Option<(f64, Path2)>,
+) {
+    let (mut prev_theta, sc, p1) = points[0];
+    let mut prev = tangent.at_p1(prev_theta, sc, p1);
     if prev.cross == 0.0 {
         finish(env, tangent, 0.0, best);
     }
-    // psi advances by s1 * step per grid point: rotate (sin, cos) instead of recomputing them
-    // (16 rotations drift by ~1e-15, and roots are refined with exact sines anyway).
-    let (ds, dc) = (tangent.s1() * step).sin_cos();
     // t1 = theta / |w1| alone bounds the leg's time: beyond theta_max no bracket can win.
-    let theta_max = best
-        .as_ref()
-        .map_or(f64::INFINITY, |(t, _)| t * tangent.si.turn_rate_radps().abs());
-    for j in 1..=grid {
-        let theta = step * j as f64;
+    let theta_max = best.as_ref().map_or(f64::INFINITY, |(t, _)| {
+        t * tangent.si.turn_rate_radps().abs()
+    });
+    for &(theta, sc, p1) in &points[1..=*n] {
         if prev_theta > theta_max {
             break;
         }
-        sc = (sc.0 * dc + sc.1 * ds, sc.1 * dc - sc.0 * ds);
-        let cur = tangent.at_sc(theta, sc).0;
+        let cur = tangent.at_p1(theta, sc, p1);
         // phi is continuous between grid points unless it wrapped (a jump of about 2 pi).
         let continuous = (cur.phi - prev.phi).abs() < std::f64::consts::PI;
         // t1 + t2 is linear in theta between grid points (phi continuous), so its smaller end
         // value bounds every leg from this bracket from below: skip brackets that cannot win.
-        let turns_s = (tangent.turn_time(prev_theta)).min(tangent.turn_time(theta));
+        let turns_s = (prev_theta * tangent.inv_w1 + prev.phi * tangent.inv_w2)
+            .min(theta * tangent.inv_w1 + cur.phi * tangent.inv_w2);
         let promising = best.as_ref().is_none_or(|(t, _)| turns_s < *t);
         if promising && continuous && (cur.cross == 0.0 || prev.cross * cur.cross < 0.0) {
             // Only tangents flown forward are legs; a root whose ends both point backward

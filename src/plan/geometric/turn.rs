@@ -49,6 +49,8 @@ pub struct Spiral {
     /// (sin, cos) of the anchor's and the knee's headings.
     anchor_sc: (f64, f64),
     knee_sc: (f64, f64),
+    /// 1 / turn rate, s/rad.
+    inv_w: f64,
 }
 
 impl Spiral {
@@ -90,6 +92,7 @@ impl Spiral {
             sense,
             anchor_sc: anchor[2].sin_cos(),
             knee_sc: knee[2].sin_cos(),
+            inv_w: 1.0 / w,
         }
     }
 
@@ -134,11 +137,12 @@ impl Spiral {
                 self.sense * (t - self.ramp_s),
             )
         };
-        let w = self.turn_rate_radps;
+        // 1 / w and a / w^2 precomputed: no division here.
+        let (inv_w, a_w2) = (self.inv_w, a * self.inv_w * self.inv_w);
         let (v0, (s0, c0)) = (from[3], sc0);
         let v = v0 + a * tau;
-        let x = from[0] + (v * sin_chi - v0 * s0) / w + a * (cos_chi - c0) / (w * w);
-        let y = from[1] - (v * cos_chi - v0 * c0) / w + a * (sin_chi - s0) / (w * w);
+        let x = from[0] + (v * sin_chi - v0 * s0) * inv_w + (cos_chi - c0) * a_w2;
+        let y = from[1] - (v * cos_chi - v0 * c0) * inv_w + (sin_chi - s0) * a_w2;
         (x, y, v)
     }
 
