@@ -128,10 +128,13 @@ impl Envelope {
     }
 }
 
+/// Upper bound on the samples of one trajectory (the step grows beyond it).
+pub const MAX_SAMPLES: f64 = 200_000.0;
+
 /// Settings of the generator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// Largest time between samples (planar time), s.
+    /// Largest time between samples (planar time), s; at least 1 ms is used.
     pub sample_step_s: f64,
     pub search: Search,
 }
@@ -154,11 +157,14 @@ pub fn plan(problem: &LegProblem) -> Result<Trajectory, GeometricError> {
 /// controls, from `problem.from` at t = 0 to `problem.to`.
 pub fn plan_with(problem: &LegProblem, options: &Options) -> Result<Trajectory, GeometricError> {
     let route = obstacle::route(problem, options)?;
+    // At least 1 ms between samples, and at most MAX_SAMPLES of them (a leg of days from
+    // extreme limits is sampled more coarsely rather than exhausting memory).
     let step = if options.sample_step_s > 0.0 {
-        options.sample_step_s
+        options.sample_step_s.max(1e-3)
     } else {
         Options::default().sample_step_s
     };
+    let step = step.max(route.duration_s() / MAX_SAMPLES);
     let mut samples = Vec::new();
     let mut offset = 0.0;
     for leg in route.legs() {

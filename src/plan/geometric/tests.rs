@@ -426,3 +426,62 @@ fn random_pairs_are_within_10_percent_of_the_optimum_in_the_median() {
         assert!(median <= 1.10, "{median}");
     }
 }
+
+#[test]
+fn odd_inputs_give_errors_or_valid_trajectories_never_panics() {
+    // Random limits (including degenerate and non-finite ones) and configurations: whatever
+    // comes back is either an error or a trajectory the checker accepts.
+    let mut rng = Rng(0x5eed_0005);
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let odd = [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-9, 1e3];
+    for i in 0..200 {
+        let pick = |rng: &mut Rng, x: f64| {
+            if rng.below(6) == 0 {
+                odd[rng.below(odd.len())]
+            } else {
+                x
+            }
+        };
+        let u = rng.uniform();
+        let vmin = pick(&mut rng, 0.05 + 0.05 * u);
+        let u = rng.uniform();
+        let vmax = pick(&mut rng, 1.0 + 0.5 * u);
+        let limits = Limits {
+            speed_mps: Interval {
+                min: vmin,
+                max: vmax,
+            },
+            vertical: None,
+            turn_rate_radps: Interval {
+                min: -pick(&mut rng, 0.3),
+                max: pick(&mut rng, 0.3),
+            },
+            accel_mps2: Interval {
+                min: -pick(&mut rng, 0.1),
+                max: pick(&mut rng, 0.1),
+            },
+            span: Default::default(),
+        };
+        let v = |rng: &mut Rng| {
+            let u = rng.uniform();
+            pick(rng, 0.5 + 0.4 * u)
+        };
+        let from = config(0.0, 0.0, 0.0, 0.0, pick(&mut rng, 1.0), v(&mut rng));
+        let to = config(
+            pick(&mut rng, 5.0),
+            3.0 * rng.uniform(),
+            0.0,
+            0.0,
+            2.0,
+            v(&mut rng),
+        );
+        let p = problem(from, to, &limits, &calm, &obstacles);
+        if let Ok(traj) = plan(&p) {
+            assert!(
+                verify(&traj, &p, &Tolerance::default()).is_ok(),
+                "case {i}: {limits:?}"
+            );
+        }
+    }
+}

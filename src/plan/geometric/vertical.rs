@@ -191,8 +191,11 @@ pub fn design(
     Some(if ea <= eb { pa } else { pb })
 }
 
+/// At most this many circles (a climb of ~1000 circles is not a leg but a mission error).
+const MAX_CIRCLES: u32 = 1024;
+
 /// The least number of full circles of `loop_m` each to add to `total_m` so that `dz_m` can be
-/// reached, and the profile; an error beyond a million circles.
+/// reached, and the profile; an error beyond [`MAX_CIRCLES`].
 pub fn design_with_loops(
     v: &VerticalLimits,
     vmax: f64,
@@ -208,7 +211,7 @@ pub fn design_with_loops(
     let fits = |k: u32| design(v, vmax, g0, gf, dz_m, total_m + f64::from(k) * loop_m);
     let mut hi = 1u32;
     while fits(hi).is_none() {
-        if hi >= 1 << 20 || loop_m.is_nan() || loop_m <= 0.0 {
+        if hi >= MAX_CIRCLES || loop_m.is_nan() || loop_m <= 0.0 {
             return Err(GeometricError::AltitudeUnreachable { dz_m });
         }
         hi *= 2;
