@@ -1,6 +1,7 @@
 //! Obstacles for the fast generator: the leg is checked against every obstacle's clearance on a
 //! grid four times finer than the samples (every sample is a grid point); when it violates it,
-//! the leg is repaired by a detour through one waypoint configuration beside the first obstacle
+//! the fastest clear leg of a single family of Algorithm 3.1 is taken, or else the leg is
+//! repaired by a detour through one waypoint configuration beside the first obstacle
 //! hit, heading along the start-target chord, i.e. two legs joined. Candidate waypoints: for a
 //! vertical cylinder, the two points abeam its centre at `radius + clearance + margin`; for a
 //! box, the four corners of its footprint inflated by `clearance + margin` (and, in 3D, the
@@ -72,15 +73,59 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, step_s: f64) -> Option<u
     hit
 }
 
+/// Why [`clear_leg`] has no leg.
+enum Blocked {
+    /// Every family violates the clearance; the fastest leg's first obstacle hit.
+    By(usize),
+    Error(GeometricError),
+}
+
+/// The fastest leg from `from` to `to` that keeps the clearance: the generator's leg, or if it
+/// violates it, the fastest clear one among every single family of Algorithm 3.1 (all turn
+/// pairs, spiral variants and windings; e.g. a tight circle at the start's speed rather than an
+/// accelerating spiral beside a pier).
+fn clear_leg(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+    step: f64,
+) -> Result<Leg, Blocked> {
+    let leg = free_leg(problem, from, to, options).map_err(Blocked::Error)?;
+    let Some(hit) = first_violation(problem, &leg, step) else {
+        return Ok(leg);
+    };
+    let mut best: Option<Leg> = None;
+    for family in 0..super::tangent::FAMILIES {
+        let mut one = *options;
+        one.search.family = Some(family);
+        one.search.all_turn_pairs = true;
+        one.search.extra_windings = 1;
+        let Ok(leg) = free_leg(problem, from, to, &one) else {
+            continue;
+        };
+        let faster = best
+            .as_ref()
+            .is_none_or(|b| leg.duration_s() < b.duration_s());
+        if faster && first_violation(problem, &leg, step).is_none() {
+            best = Some(leg);
+        }
+    }
+    best.ok_or(Blocked::By(hit))
+}
+
 /// The leg of `problem`, with a detour around the first obstacle hit if needed.
 pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, GeometricError> {
-    let direct = free_leg(problem, &problem.from, &problem.to, options)?;
     let step = options.sample_step_s.max(1e-3);
-    let Some(hit) = first_violation(problem, &direct, step) else {
-        return Ok(Route {
-            legs: [direct; 2],
-            len: 1,
-        });
+    let hit = match clear_leg(problem, &problem.from, &problem.to, options, step) {
+        Ok(direct) => {
+            return Ok(Route {
+                legs: [direct; 2],
+                len: 1,
+            })
+        }
+        Err(Blocked::By(hit)) => hit,
+        Err(Blocked::Error(e)) => return Err(e),
     };
     let blocked = || GeometricError::PathBlocked {
         obstacle: problem.obstacles.items[hit].name.clone(),
@@ -89,10 +134,10 @@ pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, Geometric
     let limits = problem.limits;
     let radius = limits.speed_mps.max / limits.turn_rate_radps.max.min(-limits.turn_rate_radps.min);
     for waypoint in waypoints(problem, &problem.obstacles.items[hit].shape, radius) {
-        let Ok(a) = free_leg(problem, &problem.from, &waypoint, options) else {
-            continue;
-        };
-        let Ok(b) = free_leg(problem, &waypoint, &problem.to, options) else {
+        let (Ok(a), Ok(b)) = (
+            clear_leg(problem, &problem.from, &waypoint, options, step),
+            clear_leg(problem, &waypoint, &problem.to, options, step),
+        ) else {
             continue;
         };
         let total = a.duration_s() + b.duration_s();

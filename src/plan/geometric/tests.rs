@@ -485,3 +485,39 @@ fn odd_inputs_give_errors_or_valid_trajectories_never_panics() {
         }
     }
 }
+
+#[test]
+fn viaduct_pier_legs_fly_around_the_pier_under_the_deck() {
+    // missions/viaduct-pier.mission: 3D limits, forecast wind, a pier and a deck with 2 m of
+    // clearance. P1-east -> P1-west crosses the pier's axis: the leg must go around it.
+    let source = include_str!("../../../missions/viaduct-pier.mission");
+    let mission = crate::check_source(source).mission.unwrap();
+    let crate::ir::Task::Inspect(points) = &mission.task else {
+        panic!("the viaduct mission inspects points");
+    };
+    let calm = WindField::constant(Vector3::zeros());
+    let wind = WindField::new(&mission.wind);
+    let mut nodes = vec![mission.base.config];
+    nodes.extend(points.iter().map(|n| n.config));
+    for (i, pair) in nodes.windows(2).enumerate() {
+        for field in [&calm, &wind] {
+            let p = problem(pair[0], pair[1], &mission.limits, field, &mission.obstacles);
+            match plan(&p) {
+                Ok(traj) => {
+                    assert!(verify(&traj, &p, &Tolerance::default()).is_ok());
+                    eprintln!("viaduct leg {i}: {} s", traj.duration_s());
+                }
+                // P1-west -> deck-mid starts 1 m outside the clearance, facing the pier, with a
+                // 0.3 m/s wind toward it, above V_min = 0.2 m/s: every turn away drifts toward
+                // the pier by about 0.3 m/s times the turn's duration (> 1 m for a half turn at
+                // 0.52 rad/s), so the fast generator may call it blocked (and only it).
+                Err(GeometricError::PathBlocked { obstacle })
+                    if i == 2 && !std::ptr::eq(field, &calm) =>
+                {
+                    assert_eq!(obstacle, "pier P1");
+                }
+                Err(e) => panic!("viaduct leg {i}: {e}"),
+            }
+        }
+    }
+}

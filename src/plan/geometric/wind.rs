@@ -69,7 +69,7 @@ pub fn solve(
             break;
         }
     }
-    if problem.is_planar() {
+    if problem.is_planar() && options.search.family.is_none() {
         // The fastest family can change with the virtual target, and the duration jumps where
         // a family's tangent appears: follow each family alone and keep the fastest arrival.
         let mut best: Option<Leg> = None;
