@@ -128,7 +128,7 @@ impl Envelope {
     }
 }
 
-/// Upper bound on the samples of one trajectory (the step grows beyond it).
+/// Upper bound on the samples of one leg (the step grows beyond it).
 pub const MAX_SAMPLES: f64 = 200_000.0;
 
 /// Settings of the generator.
@@ -148,6 +148,18 @@ impl Default for Options {
     }
 }
 
+/// The sampling step of `leg`: at least 1 ms, and at most [`MAX_SAMPLES`] samples per leg (a
+/// leg of days from extreme limits is sampled more coarsely rather than exhausting memory).
+/// The clearance check uses the same step, so that every sample is checked.
+pub(crate) fn sample_step_s(options: &Options, leg: &Leg) -> f64 {
+    let step = if options.sample_step_s > 0.0 {
+        options.sample_step_s.max(1e-3)
+    } else {
+        Options::default().sample_step_s
+    };
+    step.max(leg.duration_s() / MAX_SAMPLES)
+}
+
 /// The fast trajectory of a leg with the default options.
 pub fn plan(problem: &LegProblem) -> Result<Trajectory, GeometricError> {
     plan_with(problem, &Options::default())
@@ -157,19 +169,11 @@ pub fn plan(problem: &LegProblem) -> Result<Trajectory, GeometricError> {
 /// controls, from `problem.from` at t = 0 to `problem.to`.
 pub fn plan_with(problem: &LegProblem, options: &Options) -> Result<Trajectory, GeometricError> {
     let route = obstacle::route(problem, options)?;
-    // At least 1 ms between samples, and at most MAX_SAMPLES of them (a leg of days from
-    // extreme limits is sampled more coarsely rather than exhausting memory).
-    let step = if options.sample_step_s > 0.0 {
-        options.sample_step_s.max(1e-3)
-    } else {
-        Options::default().sample_step_s
-    };
-    let step = step.max(route.duration_s() / MAX_SAMPLES);
     let mut samples = Vec::new();
     let mut offset = 0.0;
     for leg in route.legs() {
         let first = samples.len();
-        leg.samples(step, offset, &mut samples);
+        leg.samples(sample_step_s(options, leg), offset, &mut samples);
         if first > 0 && samples.len() > first {
             samples.remove(first);
         }

@@ -11,7 +11,7 @@
 //! warm-started from this output).
 
 use super::timeline::Leg;
-use super::{free_leg, GeometricError, Options};
+use super::{free_leg, sample_step_s, GeometricError, Options};
 use crate::ir::{Configuration, Shape};
 use crate::plan::LegProblem;
 use nalgebra::{Vector2, Vector3};
@@ -34,7 +34,7 @@ impl Route {
 }
 
 /// The index of the first obstacle whose clearance a sample (or grid point) of `leg` violates.
-pub fn first_violation(problem: &LegProblem, leg: &Leg, step_s: f64) -> Option<usize> {
+pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Option<usize> {
     let obstacles = &problem.obstacles;
     if obstacles.items.is_empty() {
         return None;
@@ -47,6 +47,7 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, step_s: f64) -> Option<u
             .iter()
             .position(|o| o.shape.distance(p) < need)
     };
+    let step_s = sample_step_s(options, leg);
     let mut hit = None;
     let mut end = None;
     leg.for_each_cell(|cell| {
@@ -89,10 +90,9 @@ fn clear_leg(
     from: &Configuration,
     to: &Configuration,
     options: &Options,
-    step: f64,
 ) -> Result<Leg, Blocked> {
     let leg = free_leg(problem, from, to, options).map_err(Blocked::Error)?;
-    let Some(hit) = first_violation(problem, &leg, step) else {
+    let Some(hit) = first_violation(problem, &leg, options) else {
         return Ok(leg);
     };
     let mut best: Option<Leg> = None;
@@ -107,7 +107,7 @@ fn clear_leg(
         let faster = best
             .as_ref()
             .is_none_or(|b| leg.duration_s() < b.duration_s());
-        if faster && first_violation(problem, &leg, step).is_none() {
+        if faster && first_violation(problem, &leg, options).is_none() {
             best = Some(leg);
         }
     }
@@ -116,8 +116,7 @@ fn clear_leg(
 
 /// The leg of `problem`, with a detour around the first obstacle hit if needed.
 pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, GeometricError> {
-    let step = options.sample_step_s.max(1e-3);
-    let hit = match clear_leg(problem, &problem.from, &problem.to, options, step) {
+    let hit = match clear_leg(problem, &problem.from, &problem.to, options) {
         Ok(direct) => {
             return Ok(Route {
                 legs: [direct; 2],
@@ -135,8 +134,8 @@ pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, Geometric
     let radius = limits.speed_mps.max / limits.turn_rate_radps.max.min(-limits.turn_rate_radps.min);
     for waypoint in waypoints(problem, &problem.obstacles.items[hit].shape, radius) {
         let (Ok(a), Ok(b)) = (
-            clear_leg(problem, &problem.from, &waypoint, options, step),
-            clear_leg(problem, &waypoint, &problem.to, options, step),
+            clear_leg(problem, &problem.from, &waypoint, options),
+            clear_leg(problem, &waypoint, &problem.to, options),
         ) else {
             continue;
         };
@@ -144,8 +143,8 @@ pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, Geometric
         if best.as_ref().is_some_and(|(t, _)| *t <= total) {
             continue;
         }
-        if first_violation(problem, &a, step).is_none()
-            && first_violation(problem, &b, step).is_none()
+        if first_violation(problem, &a, options).is_none()
+            && first_violation(problem, &b, options).is_none()
         {
             best = Some((
                 total,
