@@ -101,16 +101,21 @@ impl Envelope {
             turn_left_radps: l.turn_rate_radps.max,
             turn_right_radps: l.turn_rate_radps.min,
         };
-        let what = if !(e.speed_min_mps > 0.0 && e.speed_max_mps >= e.speed_min_mps)
-            || !e.speed_max_mps.is_finite()
+        let what = if !(e.speed_min_mps > 0.0
+            && e.speed_max_mps >= e.speed_min_mps
+            && e.speed_max_mps.is_finite())
         {
             Some("speed must be a positive range")
-        } else if !(e.accel_up_mps2 > 0.0 && e.accel_down_mps2 < 0.0)
-            || !(e.accel_up_mps2.is_finite() && e.accel_down_mps2.is_finite())
+        } else if !(e.accel_up_mps2 > 0.0
+            && e.accel_down_mps2 < 0.0
+            && e.accel_up_mps2.is_finite()
+            && e.accel_down_mps2.is_finite())
         {
             Some("accel must contain 0 strictly")
-        } else if !(e.turn_left_radps > 0.0 && e.turn_right_radps < 0.0)
-            || !(e.turn_left_radps.is_finite() && e.turn_right_radps.is_finite())
+        } else if !(e.turn_left_radps > 0.0
+            && e.turn_right_radps < 0.0
+            && e.turn_left_radps.is_finite()
+            && e.turn_right_radps.is_finite())
         {
             Some("turn_rate must contain 0 strictly")
         } else {
@@ -123,10 +128,13 @@ impl Envelope {
     }
 }
 
+/// Upper bound on the samples of one leg (the step grows beyond it).
+pub const MAX_SAMPLES: f64 = 200_000.0;
+
 /// Settings of the generator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// Largest time between samples (planar time), s.
+    /// Largest time between samples (planar time), s; at least 1 ms is used.
     pub sample_step_s: f64,
     pub search: Search,
 }
@@ -140,6 +148,18 @@ impl Default for Options {
     }
 }
 
+/// The sampling step of `leg`: at least 1 ms, and at most [`MAX_SAMPLES`] samples per leg (a
+/// leg of days from extreme limits is sampled more coarsely rather than exhausting memory).
+/// The clearance check uses the same step, so that every sample is checked.
+pub(crate) fn sample_step_s(options: &Options, leg: &Leg) -> f64 {
+    let step = if options.sample_step_s > 0.0 {
+        options.sample_step_s.max(1e-3)
+    } else {
+        Options::default().sample_step_s
+    };
+    step.max(leg.duration_s() / MAX_SAMPLES)
+}
+
 /// The fast trajectory of a leg with the default options.
 pub fn plan(problem: &LegProblem) -> Result<Trajectory, GeometricError> {
     plan_with(problem, &Options::default())
@@ -149,16 +169,11 @@ pub fn plan(problem: &LegProblem) -> Result<Trajectory, GeometricError> {
 /// controls, from `problem.from` at t = 0 to `problem.to`.
 pub fn plan_with(problem: &LegProblem, options: &Options) -> Result<Trajectory, GeometricError> {
     let route = obstacle::route(problem, options)?;
-    let step = if options.sample_step_s > 0.0 {
-        options.sample_step_s
-    } else {
-        Options::default().sample_step_s
-    };
     let mut samples = Vec::new();
     let mut offset = 0.0;
     for leg in route.legs() {
         let first = samples.len();
-        leg.samples(step, offset, &mut samples);
+        leg.samples(sample_step_s(options, leg), offset, &mut samples);
         if first > 0 && samples.len() > first {
             samples.remove(first);
         }

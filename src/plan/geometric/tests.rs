@@ -120,6 +120,7 @@ fn thesis_example_3_1_takes_about_15_s() {
     );
     let traj = planned(&p);
     let t = traj.duration_s();
+    eprintln!("Example 3.1: {t} s, {} samples", traj.samples.len());
     // The optimum is 14.6838 s (peer S2, Hermite-Simpson N = 100/200, to about 1e-4 s); the
     // thesis's sub-optimal trajectory about 15 s. Here the spiral-tangent-spiral leg with the
     // saturating spirals is the optimum's structure: no faster than the optimum less the
@@ -262,6 +263,7 @@ fn thesis_tables_3_7_3_8_climb_in_3d() {
     for wind in [0.0, 0.3, 1.5, -1.5] {
         let field = WindField::constant(Vector3::new(wind, 0.0, 0.0));
         let traj = planned(&problem(from, to, &limits, &field, &obstacles));
+        eprintln!("S1, Wx = {wind} m/s: {} s", traj.duration_s());
         // 16.4115 s is the analytic lower bound of any wind (peer README).
         assert!(traj.duration_s() > 16.41, "{}", traj.duration_s());
     }
@@ -356,4 +358,166 @@ fn limits_without_both_turn_directions_are_refused() {
     let from = config(0.0, 0.0, 0.0, 0.0, 0.0, 0.5);
     let err = leg_time(&problem(from, from, &limits, &calm, &obstacles));
     assert!(matches!(err, Err(GeometricError::UnsupportedLimits { .. })));
+}
+
+#[derive(serde::Deserialize)]
+struct Reference {
+    pairs: Vec<ReferencePair>,
+}
+
+#[derive(serde::Deserialize)]
+#[allow(non_snake_case)]
+struct ReferencePair {
+    chi0: f64,
+    V0: f64,
+    xf: f64,
+    yf: f64,
+    chif: f64,
+    Vf: f64,
+    T_opt: f64,
+}
+
+/// Sorted fast / optimal time ratios over the reference pairs, each leg checked.
+fn reference_ratios(options: &Options) -> Vec<f64> {
+    let text = include_str!("../../../tests/data/trajectory/random-pairs.json");
+    let reference: Reference = serde_json::from_str(text).unwrap();
+    let limits = planar_limits(20.0);
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let mut ratios: Vec<f64> = reference
+        .pairs
+        .iter()
+        .map(|r| {
+            let from = config(0.0, 0.0, 0.0, 0.0, r.chi0, r.V0);
+            let to = config(r.xf, r.yf, 0.0, 0.0, r.chif, r.Vf);
+            let p = problem(from, to, &limits, &calm, &obstacles);
+            let traj = plan_with(&p, options).unwrap();
+            assert!(verify(&traj, &p, &Tolerance::default()).is_ok());
+            traj.duration_s() / r.T_opt
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    ratios
+}
+
+#[test]
+fn random_pairs_are_within_10_percent_of_the_optimum_in_the_median() {
+    // 200 random planar pairs with their minimum times from the CasADi peer (S3, see the
+    // file's `source`). Print the figures with `-- --nocapture`.
+    let mut exhaustive = Options::default();
+    exhaustive.search.all_turn_pairs = true;
+    for (name, options) in [
+        ("Appendix A turns", Options::default()),
+        ("all turn pairs", exhaustive),
+    ] {
+        let ratios = reference_ratios(&options);
+        let n = ratios.len();
+        let median = 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+        eprintln!(
+            "{name}: fast / optimal time over {n} pairs: min {:.4}, median {median:.4}, \
+             90th percentile {:.4}, max {:.4}",
+            ratios[0],
+            ratios[n * 9 / 10 - 1],
+            ratios[n - 1]
+        );
+        // The peer's optimum is a collocation solution (HS N = 100, within ~1e-3 relative of
+        // the continuous optimum): a ratio can dip that far below 1, no further.
+        assert!(ratios[0] > 0.99, "{}", ratios[0]);
+        assert!(median <= 1.10, "{median}");
+    }
+}
+
+#[test]
+fn odd_inputs_give_errors_or_valid_trajectories_never_panics() {
+    // Random limits (including degenerate and non-finite ones) and configurations: whatever
+    // comes back is either an error or a trajectory the checker accepts.
+    let mut rng = Rng(0x5eed_0005);
+    let calm = WindField::constant(Vector3::zeros());
+    let obstacles = no_obstacles();
+    let odd = [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-9, 1e3];
+    for i in 0..200 {
+        let pick = |rng: &mut Rng, x: f64| {
+            if rng.below(6) == 0 {
+                odd[rng.below(odd.len())]
+            } else {
+                x
+            }
+        };
+        let u = rng.uniform();
+        let vmin = pick(&mut rng, 0.05 + 0.05 * u);
+        let u = rng.uniform();
+        let vmax = pick(&mut rng, 1.0 + 0.5 * u);
+        let limits = Limits {
+            speed_mps: Interval {
+                min: vmin,
+                max: vmax,
+            },
+            vertical: None,
+            turn_rate_radps: Interval {
+                min: -pick(&mut rng, 0.3),
+                max: pick(&mut rng, 0.3),
+            },
+            accel_mps2: Interval {
+                min: -pick(&mut rng, 0.1),
+                max: pick(&mut rng, 0.1),
+            },
+            span: Default::default(),
+        };
+        let v = |rng: &mut Rng| {
+            let u = rng.uniform();
+            pick(rng, 0.5 + 0.4 * u)
+        };
+        let from = config(0.0, 0.0, 0.0, 0.0, pick(&mut rng, 1.0), v(&mut rng));
+        let to = config(
+            pick(&mut rng, 5.0),
+            3.0 * rng.uniform(),
+            0.0,
+            0.0,
+            2.0,
+            v(&mut rng),
+        );
+        let p = problem(from, to, &limits, &calm, &obstacles);
+        if let Ok(traj) = plan(&p) {
+            assert!(
+                verify(&traj, &p, &Tolerance::default()).is_ok(),
+                "case {i}: {limits:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn viaduct_pier_legs_fly_around_the_pier_under_the_deck() {
+    // missions/viaduct-pier.mission: 3D limits, forecast wind, a pier and a deck with 2 m of
+    // clearance. P1-east -> P1-west crosses the pier's axis: the leg must go around it.
+    let source = include_str!("../../../missions/viaduct-pier.mission");
+    let mission = crate::check_source(source).mission.unwrap();
+    let crate::ir::Task::Inspect(points) = &mission.task else {
+        panic!("the viaduct mission inspects points");
+    };
+    let calm = WindField::constant(Vector3::zeros());
+    let wind = WindField::new(&mission.wind);
+    let mut nodes = vec![mission.base.config];
+    nodes.extend(points.iter().map(|n| n.config));
+    for (i, pair) in nodes.windows(2).enumerate() {
+        for field in [&calm, &wind] {
+            let p = problem(pair[0], pair[1], &mission.limits, field, &mission.obstacles);
+            match plan(&p) {
+                Ok(traj) => {
+                    assert!(verify(&traj, &p, &Tolerance::default()).is_ok());
+                    eprintln!("viaduct leg {i}: {} s", traj.duration_s());
+                }
+                // P1-west -> deck-mid starts 1 m outside the clearance, facing the pier, with a
+                // 0.3 m/s wind toward it, above V_min = 0.2 m/s: every turn away drifts toward
+                // the pier by about 0.3 m/s times the turn's duration (> 1 m for a half turn at
+                // 0.52 rad/s), so the fast generator may call it blocked (and only it).
+                Err(GeometricError::PathBlocked { obstacle })
+                    if i == 2 && !std::ptr::eq(field, &calm) =>
+                {
+                    assert_eq!(obstacle, "pier P1");
+                }
+                Err(e) => panic!("viaduct leg {i}: {e}"),
+            }
+        }
+    }
 }

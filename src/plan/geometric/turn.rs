@@ -29,6 +29,9 @@ pub enum Ramp {
     Fast,
     /// Toward V_min (S_i^dec, and S_f^acc which accelerates from V_min).
     Slow,
+    /// No ramp: a circle arc at the anchor's speed (beyond the thesis: the Dubins circle, which
+    /// turns tighter than the V_max ramp without the detour through V_min).
+    Hold,
 }
 
 /// A spiral: at most two pieces (the ramp, then the circle at the bound), anchored at one end.
@@ -46,6 +49,8 @@ pub struct Spiral {
     /// (sin, cos) of the anchor's and the knee's headings.
     anchor_sc: (f64, f64),
     knee_sc: (f64, f64),
+    /// 1 / turn rate, s/rad.
+    inv_w: f64,
 }
 
 impl Spiral {
@@ -63,6 +68,7 @@ impl Spiral {
         let bound = match ramp {
             Ramp::Fast => env.speed_max_mps,
             Ramp::Slow => env.speed_min_mps,
+            Ramp::Hold => anchor[3],
         };
         // Forward in time the initial spiral goes anchor speed -> bound; the final one
         // bound -> anchor speed. `a` is the forward acceleration either way.
@@ -86,6 +92,7 @@ impl Spiral {
             sense,
             anchor_sc: anchor[2].sin_cos(),
             knee_sc: knee[2].sin_cos(),
+            inv_w: 1.0 / w,
         }
     }
 
@@ -130,11 +137,12 @@ impl Spiral {
                 self.sense * (t - self.ramp_s),
             )
         };
-        let w = self.turn_rate_radps;
+        // 1 / w and a / w^2 precomputed: no division here.
+        let (inv_w, a_w2) = (self.inv_w, a * self.inv_w * self.inv_w);
         let (v0, (s0, c0)) = (from[3], sc0);
         let v = v0 + a * tau;
-        let x = from[0] + (v * sin_chi - v0 * s0) / w + a * (cos_chi - c0) / (w * w);
-        let y = from[1] - (v * cos_chi - v0 * c0) / w + a * (sin_chi - s0) / (w * w);
+        let x = from[0] + (v * sin_chi - v0 * s0) * inv_w + (cos_chi - c0) * a_w2;
+        let y = from[1] - (v * cos_chi - v0 * c0) * inv_w + (sin_chi - s0) * a_w2;
         (x, y, v)
     }
 
@@ -171,8 +179,8 @@ mod tests {
         // Thesis Example 3.1, Step 1: S_i turns left, S_f turns right.
         let q0 = [0.0, 0.0, 0.0, 0.1];
         let qf = [5.0, 5.0, 0.0, 0.02];
-        assert_eq!(direction_of_turn(&q0, (qf[0], qf[1])), 1.0);
-        assert_eq!(direction_of_turn(&qf, (q0[0], q0[1])), -1.0);
+        assert!(direction_of_turn(&q0, (qf[0], qf[1])) > 0.0);
+        assert!(direction_of_turn(&qf, (q0[0], q0[1])) < 0.0);
     }
 
     #[test]
