@@ -29,10 +29,6 @@ impl Serialize for Real {
 
 const NON_FINITE: &str = "non-finite number";
 
-fn reals(v: &[f64]) -> Vec<Real> {
-    v.iter().copied().map(Real).collect()
-}
-
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<Real>> {
     m.row_iter()
         .map(|r| r.iter().copied().map(Real).collect())
@@ -45,7 +41,8 @@ struct Document<'a> {
     mission: &'a str,
     vehicle: Vehicle<'a>,
     nodes: Vec<Node<'a>>,
-    travel_time_s: Vec<Vec<Real>>,
+    /// `null` where no trajectory connects the pair (a forbidden arc).
+    travel_time_s: Vec<Vec<Option<Real>>>,
     tours: Vec<Tour<'a>>,
     #[serde(skip_serializing_if = "Option::is_none", serialize_with = "present")]
     reference: Option<Reference>,
@@ -193,7 +190,11 @@ fn document(plan: &Plan) -> Document<'_> {
                 }
             })
             .collect(),
-        travel_time_s: plan.travel_time_s.iter().map(|r| reals(r)).collect(),
+        travel_time_s: plan
+            .travel_time_s
+            .iter()
+            .map(|r| r.iter().map(|x| x.map(Real)).collect())
+            .collect(),
         tours: plan
             .tours
             .iter()

@@ -13,7 +13,7 @@
 //! chosen along every sample of the plan; the 9-state law for an airship.
 
 use super::geometric::{self, GeometricError};
-use super::matrix::{self, MatrixError};
+use super::matrix;
 use super::track::TrackReference;
 use super::{LegProblem, Sample, Trajectory};
 use crate::control::rclf::SynthesisError;
@@ -34,8 +34,9 @@ pub struct Plan {
     pub vehicle: ir::Vehicle,
     /// The base first, then the mission's points in their written order.
     pub nodes: Vec<PlanNode>,
-    /// `travel_time_s[i][j]`: the fast generator's time from `nodes[i]` to `nodes[j]`.
-    pub travel_time_s: Vec<Vec<f64>>,
+    /// `travel_time_s[i][j]`: the fast generator's time from `nodes[i]` to `nodes[j]`; `None`
+    /// where it found no trajectory (a forbidden arc).
+    pub travel_time_s: Vec<Vec<Option<f64>>>,
     pub tours: Vec<Tour>,
     /// A track mission's reference.
     pub reference: Option<Trajectory>,
@@ -103,9 +104,6 @@ pub struct OperatingGain {
 /// Why a mission could not be compiled.
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
 pub enum PlanError {
-    #[error(transparent)]
-    #[diagnostic(transparent)]
-    Matrix(#[from] MatrixError),
     #[error("leg `{from}` -> `{to}`: {source}")]
     #[diagnostic(code(plan::leg))]
     Leg {
@@ -145,9 +143,9 @@ pub fn compile(mission: &Mission) -> Result<Plan, PlanError> {
         Task::Inspect(_) => return Err(PlanError::RoutingUnavailable),
     };
     let travel_time_s = if nodes.len() > 1 {
-        matrix::travel_times(mission, &matrix::mission_nodes(mission), &wind, 0.0)?
+        matrix::travel_times(mission, &matrix::mission_nodes(mission), &wind, 0.0).seconds
     } else {
-        vec![vec![0.0]]
+        vec![vec![Some(0.0)]]
     };
     let samples: Vec<(f64, f64, f64)> = reference
         .iter()

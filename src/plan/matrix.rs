@@ -4,43 +4,36 @@
 //! to q_j depends on both configurations (position, heading, path angle, speed) and the wind.
 //!
 //! Computed in parallel (rayon, one task per row); each entry is independent, so the matrix is
-//! the same whatever the thread count.
+//! the same whatever the thread count. A pair the generator cannot connect (e.g. a departure
+//! the wind pushes into an obstacle's clearance) is a forbidden arc, kept with its reason: the
+//! router avoids it, and a point left with no way in or out is reported by the planner.
 
 use super::geometric::{self, GeometricError};
 use super::LegProblem;
 use crate::ir::{Mission, Node};
 use crate::wind::WindField;
-use miette::Diagnostic;
 use rayon::prelude::*;
-use thiserror::Error;
 
-/// Why the matrix could not be computed: the first pair (in row-major order) the fast
-/// generator could not connect.
-#[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
-#[error("no trajectory from `{from}` to `{to}`: {source}")]
-#[diagnostic(
-    code(plan::matrix::leg),
-    help("the fast generator must connect every ordered pair of points; check the two points' configurations against the limits, the wind and the obstacles")
-)]
-pub struct MatrixError {
-    pub from: String,
-    pub to: String,
-    #[source]
-    #[diagnostic_source]
-    pub source: GeometricError,
+/// The matrix and, for the pairs the fast generator could not connect, why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TravelTimes {
+    /// `seconds[i][j]`: the time from node i to node j; `None` where no trajectory was found
+    /// (a forbidden arc for the router); 0 on the diagonal.
+    pub seconds: Vec<Vec<Option<f64>>>,
+    /// `(i, j, reason)` for every `None`, in row-major order.
+    pub blocked: Vec<(usize, usize, GeometricError)>,
 }
 
-/// `t[i][j]`: the fast generator's time (s) from `nodes[i]` to `nodes[j]`, 0 on the diagonal.
-/// The forecast wind is taken at mission time `start_s` (legs are planned with the wind of
-/// their planned time; the matrix, computed before the tours exist, with the wind of the
-/// mission's start).
+/// `t[i][j]`: the fast generator's time (s) from `nodes[i]` to `nodes[j]`. The forecast wind
+/// is taken at mission time `start_s` (legs are planned with the wind of their planned time;
+/// the matrix, computed before the tours exist, with the wind of the mission's start).
 pub fn travel_times(
     mission: &Mission,
     nodes: &[&Node],
     wind: &WindField,
     start_s: f64,
-) -> Result<Vec<Vec<f64>>, MatrixError> {
-    let rows: Vec<Result<Vec<f64>, MatrixError>> = nodes
+) -> TravelTimes {
+    let rows: Vec<Vec<Result<f64, GeometricError>>> = nodes
         .par_iter()
         .enumerate()
         .map(|(i, from)| {
@@ -51,24 +44,36 @@ pub fn travel_times(
                     if i == j {
                         return Ok(0.0);
                     }
-                    let problem = LegProblem {
+                    geometric::leg_time(&LegProblem {
                         from: from.config,
                         to: to.config,
                         limits: &mission.limits,
                         wind,
                         start_s,
                         obstacles: &mission.obstacles,
-                    };
-                    geometric::leg_time(&problem).map_err(|source| MatrixError {
-                        from: from.name.clone(),
-                        to: to.name.clone(),
-                        source,
                     })
                 })
                 .collect()
         })
         .collect();
-    rows.into_iter().collect()
+    let mut blocked = Vec::new();
+    let seconds = rows
+        .into_iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.into_iter()
+                .enumerate()
+                .map(|(j, r)| match r {
+                    Ok(t) => Some(t),
+                    Err(e) => {
+                        blocked.push((i, j, e));
+                        None
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    TravelTimes { seconds, blocked }
 }
 
 /// The base followed by the mission's inspection points (or waypoints), the order of the
@@ -82,4 +87,67 @@ pub fn mission_nodes(mission: &Mission) -> Vec<&Node> {
         crate::ir::Task::Track(_) => {}
     }
     nodes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pier_matrix_is_asymmetric_and_each_entry_is_its_single_leg() {
+        let m = crate::check_source(include_str!("../../missions/viaduct-pier.mission"))
+            .mission
+            .expect("the example checks");
+        let nodes = mission_nodes(&m);
+        let wind = WindField::new(&m.wind);
+        let t = travel_times(&m, &nodes, &wind, 0.0);
+        let n = nodes.len();
+        assert_eq!(t.seconds.len(), n);
+        let mut asymmetric = 0;
+        for i in 0..n {
+            assert_eq!(t.seconds[i].len(), n);
+            assert_eq!(t.seconds[i][i], Some(0.0));
+            for j in 0..n {
+                match t.seconds[i][j] {
+                    Some(x) if i != j => {
+                        assert!(x.is_finite() && x > 0.0, "t[{i}][{j}] = {x}");
+                        // Headings and wind make the directions differ by more than the
+                        // generator's rounding (~1e-9 s).
+                        if t.seconds[j][i].is_some_and(|y| (x - y).abs() > 1e-6) {
+                            asymmetric += 1;
+                        }
+                    }
+                    Some(_) => {}
+                    None => assert!(t.blocked.iter().any(|(a, b, _)| (*a, *b) == (i, j))),
+                }
+            }
+        }
+        assert!(asymmetric >= 2, "{asymmetric} asymmetric pairs");
+        assert_eq!(
+            t.blocked.len(),
+            t.seconds.iter().flatten().filter(|x| x.is_none()).count()
+        );
+        // Each entry is the single leg's, whatever thread computed it.
+        for i in 0..n {
+            for j in 0..n {
+                if i == j {
+                    continue;
+                }
+                let single = geometric::leg_time(&LegProblem {
+                    from: nodes[i].config,
+                    to: nodes[j].config,
+                    limits: &m.limits,
+                    wind: &wind,
+                    start_s: 0.0,
+                    obstacles: &m.obstacles,
+                })
+                .ok();
+                assert!(
+                    single == t.seconds[i][j],
+                    "{single:?} vs {:?}",
+                    t.seconds[i][j]
+                );
+            }
+        }
+    }
 }
