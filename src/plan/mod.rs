@@ -7,6 +7,7 @@
 //! - [`collocation`]: the free-final-time optimal control problem by direct collocation, solved
 //!   by sequential quadratic programming with clarabel.
 
+pub mod collocation;
 pub mod trajectory;
 
 pub use trajectory::{LegProblem, Sample, Trajectory, Violation};

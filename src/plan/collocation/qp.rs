@@ -1,0 +1,184 @@
+//! The convex subproblem of one SQP iteration, a sparse QP solved by clarabel:
+//!
+//! ```text
+//! min  q'p + p'P p / 2
+//! s.t. J p = -c                  (linearised defects; zero cone)
+//!      p_i = 0, i fixed          (boundary configurations; zero cone)
+//!      g + G p >= 0              (linearised clearance; nonnegative cone)
+//!      lb - z <= p <= ub - z     (state, control and duration bounds; nonnegative cone)
+//! ```
+//!
+//! The sparsity of P and A is the same at every iteration: the solver is set up once and its
+//! data updated in place (clarabel's `update_P/A/b`, which requires presolve and
+//! zero-dropping off).
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+
+/// A sparse matrix whose values are filled in a fixed triplet order.
+#[derive(Debug, Clone)]
+pub(crate) struct Pattern {
+    pub csc: CscMatrix<f64>,
+    /// Position in `csc.nzval` of the i-th triplet.
+    slot: Vec<usize>,
+}
+
+impl Pattern {
+    /// From `(row, col)` triplets without duplicates.
+    pub(crate) fn new(m: usize, n: usize, triplets: &[(usize, usize)]) -> Self {
+        let mut order: Vec<usize> = (0..triplets.len()).collect();
+        order.sort_by_key(|&i| (triplets[i].1, triplets[i].0));
+        let mut colptr = vec![0; n + 1];
+        let mut rowval = Vec::with_capacity(triplets.len());
+        let mut slot = vec![0; triplets.len()];
+        for (k, &i) in order.iter().enumerate() {
+            let (r, c) = triplets[i];
+            colptr[c + 1] += 1;
+            rowval.push(r);
+            slot[i] = k;
+        }
+        for c in 0..n {
+            colptr[c + 1] += colptr[c];
+        }
+        let nnz = rowval.len();
+        Pattern {
+            csc: CscMatrix::new(m, n, colptr, rowval, vec![0.0; nnz]),
+            slot,
+        }
+    }
+
+    /// Writes the values, given in the triplet order.
+    pub(crate) fn fill(&mut self, values: &[f64]) {
+        for (i, v) in values.iter().enumerate() {
+            self.csc.nzval[self.slot[i]] = *v;
+        }
+    }
+}
+
+/// Row counts of the constraint blocks, in order.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Rows {
+    pub defects: usize,
+    pub fixed: usize,
+    pub clearance: usize,
+    pub bounds: usize,
+}
+
+/// What clarabel returned: the step and the multipliers of the defect and clearance rows.
+#[derive(Debug, Clone)]
+pub(crate) struct Step {
+    pub p: Vec<f64>,
+    pub y_defects: Vec<f64>,
+    pub y_clearance: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum QpFailure {
+    Infeasible,
+    Numerical,
+}
+
+pub(crate) struct Subproblem {
+    pub p: Pattern,
+    pub a: Pattern,
+    pub q: Vec<f64>,
+    pub b: Vec<f64>,
+    rows: Rows,
+    solver: Option<DefaultSolver<f64>>,
+}
+
+fn settings() -> DefaultSettings<f64> {
+    DefaultSettings {
+        verbose: false,
+        presolve_enable: false,
+        input_sparse_dropzeros: false,
+        // At the SQP's defect tolerance: a tighter QP buys nothing (the next linearisation
+        // corrects it) and costs interior-point iterations on the degenerate late QPs.
+        tol_gap_abs: 1e-9,
+        tol_gap_rel: 1e-9,
+        tol_feas: 1e-9,
+        max_iter: 60,
+        ..DefaultSettings::default()
+    }
+}
+
+impl Subproblem {
+    pub(crate) fn new(p: Pattern, a: Pattern, q: Vec<f64>, rows: Rows) -> Self {
+        let m = a.csc.m;
+        Subproblem {
+            p,
+            a,
+            q,
+            b: vec![0.0; m],
+            rows,
+            solver: None,
+        }
+    }
+
+    fn cones(&self) -> [SupportedConeT<f64>; 2] {
+        let r = self.rows;
+        [
+            SupportedConeT::ZeroConeT(r.defects + r.fixed),
+            SupportedConeT::NonnegativeConeT(r.clearance + r.bounds),
+        ]
+    }
+
+    /// Solves with the current P, A and b.
+    pub(crate) fn solve(&mut self) -> Result<Step, QpFailure> {
+        let updated = match self.solver.as_mut() {
+            Some(s) => s
+                .update_P(&self.p.csc.nzval)
+                .and_then(|_| s.update_A(&self.a.csc.nzval))
+                .and_then(|_| s.update_b(&self.b))
+                .is_ok(),
+            None => false,
+        };
+        if !updated {
+            let cones = self.cones();
+            let s = DefaultSolver::new(
+                &self.p.csc,
+                &self.q,
+                &self.a.csc,
+                &self.b,
+                &cones,
+                settings(),
+            )
+            .map_err(|_| QpFailure::Numerical)?;
+            self.solver = Some(s);
+        }
+        let Some(s) = self.solver.as_mut() else {
+            return Err(QpFailure::Numerical);
+        };
+        s.solve();
+        let sol = &s.solution;
+        if std::env::var("COL_DEBUG").is_ok() {
+            eprintln!(
+                "qp: {:?} it {} time {:.2} ms n {} m {}",
+                sol.status,
+                sol.iterations,
+                sol.solve_time * 1e3,
+                self.q.len(),
+                self.b.len()
+            );
+        }
+        match sol.status {
+            // A step that is merely approximate is still judged by the line search.
+            SolverStatus::Solved
+            | SolverStatus::AlmostSolved
+            | SolverStatus::MaxIterations
+            | SolverStatus::InsufficientProgress
+                if sol.x.iter().all(|v| v.is_finite()) => {}
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return Err(QpFailure::Infeasible)
+            }
+            _ => return Err(QpFailure::Numerical),
+        }
+        let r = self.rows;
+        let c0 = r.defects + r.fixed;
+        Ok(Step {
+            p: sol.x.clone(),
+            y_defects: sol.z[..r.defects].to_vec(),
+            y_clearance: sol.z[c0..c0 + r.clearance].to_vec(),
+        })
+    }
+}

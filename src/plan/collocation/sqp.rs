@@ -1,0 +1,447 @@
+//! Sequential quadratic programming with an l1 merit function and a backtracking line search
+//! (Nocedal & Wright, *Numerical Optimization*, 2nd ed., 18.3 and 18.5; symbols: `z` the
+//! variables, `c` the defects, `g >= 0` the clearances, `y`, `nu` their multipliers).
+//!
+//! - Model Hessian: the exact Hessian of the Lagrangian `T + y.c - nu.g` restricted to each
+//!   point's attitude block (the only nonlinear terms of the dynamics), each block projected
+//!   on the positive semidefinite cone (eigenvalues clamped at 0), plus a proximal term
+//!   `rho diag(1 / s_i^2)` (`s_i` the variable's typical size) that keeps the QP strictly
+//!   convex and acts as a trust region: `rho` shrinks after full steps and grows after short
+//!   ones.
+//! - Elastic mode (Sl1QP, N&W 18.5): the terminal configuration `X_N = X_f` and the
+//!   clearances are relaxed in the QP by slacks penalised with `mu`, so that the subproblem is
+//!   feasible even when its linearisation at a poor guess is not (the defects themselves can
+//!   always be met: the controls are free inside their bounds and D is free).
+//! - Merit: `phi = T / T_s + mu (||c||_1 + sum max(0, -g))`, `c` the defects and terminal
+//!   error, `mu` kept above 1.5 times the
+//!   largest multiplier so that the QP step is a descent direction (N&W 18.36); Armijo
+//!   backtracking on `phi`.
+//! - Converged when the defects and clearance violations are below `tol_defect` and either the
+//!   projected gradient of the Lagrangian (the KKT residual, in scaled variables) is below
+//!   `tol_kkt`, or the last step (scaled) or the merit decrease the last QP predicted is below
+//!   `tol_step` (the QP's own accuracy, ~1e-9, puts a floor under the KKT residual).
+
+use super::dynamics::Model;
+use super::obstacles::signed_distance;
+use super::qp::{Pattern, QpFailure, Rows, Subproblem};
+use super::transcription::Transcription;
+use crate::ir::Shape;
+use nalgebra::{DMatrix, Vector3};
+
+/// The nonlinear program of one heading winding and one wind hypothesis.
+pub(crate) struct Nlp<'a> {
+    pub tr: Transcription,
+    pub lb: Vec<f64>,
+    pub ub: Vec<f64>,
+    /// Variables fixed by the initial configuration.
+    pub fixed: Vec<(usize, f64)>,
+    /// The terminal state `X_f` (the last point's state, an equality constraint).
+    pub terminal: Vec<f64>,
+    /// `(point, shape)` pairs kept at `clearance_m`.
+    pub clearance: Vec<(usize, &'a Shape)>,
+    pub clearance_m: f64,
+    /// Altitude of a planar leg, m.
+    pub altitude_m: f64,
+    /// Typical size of each variable (scaling of the proximal term and of the residuals).
+    pub scale: Vec<f64>,
+    /// Objective scale T_s, s.
+    pub time_scale_s: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Settings {
+    pub max_iterations: usize,
+    pub tol_defect: f64,
+    pub tol_kkt: f64,
+    pub tol_step: f64,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct Outcome {
+    pub z: Vec<f64>,
+    pub iterations: usize,
+    pub defect_residual: f64,
+    pub kkt_residual: f64,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum Failure {
+    Infeasible { iteration: usize },
+    NotConverged(Outcome),
+}
+
+impl Nlp<'_> {
+    fn position(&self, z: &[f64], p: usize) -> Vector3<f64> {
+        let xc = self.tr.x_col(p);
+        match self.tr.model {
+            Model::Spatial => Vector3::new(z[xc], z[xc + 1], z[xc + 2]),
+            Model::Planar => Vector3::new(z[xc], z[xc + 1], self.altitude_m),
+        }
+    }
+
+    /// Clearances `g` and their position gradients.
+    fn clearances(&self, z: &[f64]) -> Vec<(f64, Vector3<f64>)> {
+        self.clearance
+            .iter()
+            .map(|(p, s)| {
+                let (d, grad) = signed_distance(s, &self.position(z, *p));
+                (d - self.clearance_m, grad)
+            })
+            .collect()
+    }
+
+    fn project(&self, z: &mut [f64]) {
+        for (i, v) in z.iter_mut().enumerate() {
+            *v = v.clamp(self.lb[i], self.ub[i]);
+        }
+        for (i, v) in &self.fixed {
+            z[*i] = *v;
+        }
+    }
+
+    fn violation(&self, c: &[f64], g: &[(f64, Vector3<f64>)]) -> (f64, f64) {
+        let l1 = c.iter().map(|v| v.abs()).sum::<f64>()
+            + g.iter().map(|(v, _)| (-v).max(0.0)).sum::<f64>();
+        let inf = c
+            .iter()
+            .map(|v| v.abs())
+            .chain(g.iter().map(|(v, _)| (-v).max(0.0)))
+            .fold(0.0, f64::max);
+        (l1, inf)
+    }
+
+    fn bound_rows(&self) -> Vec<(usize, bool)> {
+        let mut fixed = vec![false; self.lb.len()];
+        for (i, _) in &self.fixed {
+            fixed[*i] = true;
+        }
+        let mut rows = Vec::new();
+        for i in 0..self.lb.len() {
+            if fixed[i] {
+                continue;
+            }
+            if self.ub[i].is_finite() {
+                rows.push((i, true));
+            }
+            if self.lb[i].is_finite() {
+                rows.push((i, false));
+            }
+        }
+        rows
+    }
+
+    /// A's triplets at `z`: defects, fixed variables, clearances, bounds.
+    fn a_triplets(
+        &self,
+        z: &[f64],
+        g: &[(f64, Vector3<f64>)],
+        bounds: &[(usize, bool)],
+        out: &mut Vec<(usize, usize, f64)>,
+    ) {
+        out.clear();
+        self.tr.jacobian(z, &mut |r, c, v| out.push((r, c, v)));
+        let mut row = self.tr.n_defects();
+        let xc = self.tr.x_col(self.tr.last_point());
+        let nt = self.terminal.len();
+        let n = self.tr.n_vars();
+        // Terminal rows with their elastic slacks s+ (columns n..n+nt) and s- (n+nt..n+2nt).
+        for i in 0..nt {
+            out.push((row, xc + i, 1.0));
+            out.push((row, n + i, -1.0));
+            out.push((row, n + nt + i, 1.0));
+            row += 1;
+        }
+        for (i, _) in &self.fixed {
+            out.push((row, *i, 1.0));
+            row += 1;
+        }
+        let dims = if self.tr.model == Model::Spatial {
+            3
+        } else {
+            2
+        };
+        let t0 = n + 2 * nt;
+        for (j, ((p, _), (_, grad))) in self.clearance.iter().zip(g).enumerate() {
+            let xc = self.tr.x_col(*p);
+            for k in 0..dims {
+                out.push((row, xc + k, -grad[k]));
+            }
+            out.push((row, t0 + j, -1.0));
+            row += 1;
+        }
+        // Slacks are nonnegative.
+        for j in 0..2 * nt + self.clearance.len() {
+            out.push((row, n + j, -1.0));
+            row += 1;
+        }
+        for (i, upper) in bounds {
+            out.push((row, *i, if *upper { 1.0 } else { -1.0 }));
+            row += 1;
+        }
+    }
+
+    /// P's upper-triangle triplets: attitude blocks and the diagonal.
+    fn p_triplets(&self, blocks: &[f64], rho: f64, out: &mut Vec<(usize, usize, f64)>) {
+        out.clear();
+        let (nu, np) = (self.tr.nu(), self.tr.model.npos());
+        let n = self.tr.n_vars();
+        let prox = |j: usize| rho / (self.scale[j] * self.scale[j]);
+        for j in 0..n {
+            let in_point = j < self.tr.d_col();
+            let local = j % self.tr.stride();
+            if in_point && (np..np + nu).contains(&local) {
+                let p = j / self.tr.stride();
+                let a = local - np;
+                let base = j - a;
+                for r in 0..=a {
+                    let h = blocks[p * nu * nu + r * nu + a];
+                    let d = if r == a { prox(j) } else { 0.0 };
+                    out.push((base + r, j, h + d));
+                }
+            } else {
+                out.push((j, j, prox(j)));
+            }
+        }
+    }
+
+    /// The convexified attitude blocks of the Lagrangian's Hessian.
+    fn hessian_blocks(&self, z: &[f64], y: &[f64]) -> Vec<f64> {
+        let nu = self.tr.nu();
+        let mut out = vec![0.0; self.tr.points.len() * nu * nu];
+        self.tr.attitude_hessians(z, y, &mut |p, h| {
+            let m = DMatrix::from_row_slice(nu, nu, h);
+            let mut e = m.symmetric_eigen();
+            e.eigenvalues.iter_mut().for_each(|v| *v = v.max(0.0));
+            let psd = e.recompose();
+            for r in 0..nu {
+                for c in 0..nu {
+                    out[p * nu * nu + r * nu + c] = 0.5 * (psd[(r, c)] + psd[(c, r)]);
+                }
+            }
+        });
+        out
+    }
+
+    /// Projected gradient of the Lagrangian, scaled: `max_i s_i |r_i|` over free directions.
+    fn kkt_residual(&self, z: &[f64], a: &[(usize, usize, f64)], y: &[f64], nu: &[f64]) -> f64 {
+        let n = self.tr.n_vars();
+        let m = self.n_eq();
+        let nfix = self.fixed.len();
+        let mut r = vec![0.0; n + 2 * self.terminal.len() + nu.len()];
+        r[self.tr.d_col()] = 1.0 / self.time_scale_s;
+        for &(row, col, v) in a {
+            if row < m {
+                r[col] += v * y[row];
+            } else if row >= m + nfix && row < m + nfix + nu.len() {
+                r[col] += v * nu[row - m - nfix];
+            }
+        }
+        let mut fixed = vec![false; n];
+        for (i, _) in &self.fixed {
+            fixed[*i] = true;
+        }
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            if fixed[i] {
+                continue;
+            }
+            let eps = 1e-9 * self.scale[i];
+            let ri = if z[i] <= self.lb[i] + eps {
+                (-r[i]).max(0.0)
+            } else if z[i] >= self.ub[i] - eps {
+                r[i].max(0.0)
+            } else {
+                r[i].abs()
+            };
+            worst = worst.max(ri * self.scale[i]);
+        }
+        worst
+    }
+
+    /// Number of equality constraints: defects, then the terminal state.
+    fn n_eq(&self) -> usize {
+        self.tr.n_defects() + self.terminal.len()
+    }
+
+    /// Defects and terminal error into `c` (length [`Self::n_eq`]).
+    fn equalities(&self, z: &[f64], c: &mut [f64]) {
+        let m = self.tr.n_defects();
+        self.tr.defects(z, &mut c[..m]);
+        let xc = self.tr.x_col(self.tr.last_point());
+        for (i, xf) in self.terminal.iter().enumerate() {
+            c[m + i] = z[xc + i] - xf;
+        }
+    }
+
+    fn merit(&self, z: &[f64], mu: f64, c: &mut [f64]) -> f64 {
+        self.equalities(z, c);
+        let g = self.clearances(z);
+        self.tr.total(z) / self.time_scale_s + mu * self.violation(c, &g).0
+    }
+
+    /// Runs SQP from `z0` (projected on the bounds first).
+    pub(crate) fn solve(&self, z0: Vec<f64>, s: &Settings) -> Result<Outcome, Failure> {
+        let n = self.tr.n_vars();
+        let m = self.n_eq();
+        let nt = self.terminal.len();
+        let nc = self.clearance.len();
+        let n_qp = n + 2 * nt + nc;
+        let mut z = z0;
+        self.project(&mut z);
+        let bounds = self.bound_rows();
+        let rows = Rows {
+            defects: m,
+            fixed: self.fixed.len(),
+            clearance: nc,
+            bounds: 2 * nt + nc + bounds.len(),
+        };
+        let n_rows = m + rows.fixed + rows.clearance + rows.bounds;
+        let mut c = vec![0.0; m];
+        let mut c_trial = vec![0.0; m];
+        let mut y = vec![0.0; m];
+        let mut nu = vec![0.0; nc];
+        let mut a_trip = Vec::new();
+        let mut p_trip = Vec::new();
+        let mut qp: Option<Subproblem> = None;
+        let (mut mu, mut rho) = (1.0_f64, 1.0_f64);
+        let mut last_step = f64::INFINITY;
+        let mut last_decrease = f64::INFINITY;
+        let mut outcome = Outcome {
+            z: z.clone(),
+            iterations: 0,
+            defect_residual: f64::INFINITY,
+            kkt_residual: f64::INFINITY,
+        };
+        for it in 0..=s.max_iterations {
+            self.equalities(&z, &mut c);
+            let g = self.clearances(&z);
+            let (viol, viol_inf) = self.violation(&c, &g);
+            self.a_triplets(&z, &g, &bounds, &mut a_trip);
+            let kkt = self.kkt_residual(&z, &a_trip, &y, &nu);
+            outcome = Outcome {
+                z: z.clone(),
+                iterations: it,
+                defect_residual: viol_inf,
+                kkt_residual: kkt,
+            };
+            let stationary =
+                kkt <= s.tol_kkt || last_step <= s.tol_step || last_decrease <= s.tol_step;
+            if it > 0 && viol_inf <= s.tol_defect && stationary {
+                return Ok(outcome);
+            }
+            if it == s.max_iterations {
+                break;
+            }
+            let blocks = self.hessian_blocks(&z, &y);
+            self.p_triplets(&blocks, rho, &mut p_trip);
+            let sub = qp.get_or_insert_with(|| {
+                let pp: Vec<_> = p_trip.iter().map(|t| (t.0, t.1)).collect();
+                let ap: Vec<_> = a_trip.iter().map(|t| (t.0, t.1)).collect();
+                Subproblem::new(
+                    Pattern::new(n_qp, n_qp, &pp),
+                    Pattern::new(n_rows, n_qp, &ap),
+                    vec![0.0; n_qp],
+                    rows,
+                )
+            });
+            let pv: Vec<f64> = p_trip.iter().map(|t| t.2).collect();
+            let av: Vec<f64> = a_trip.iter().map(|t| t.2).collect();
+            sub.p.fill(&pv);
+            sub.a.fill(&av);
+            sub.q.fill(0.0);
+            sub.q[self.tr.d_col()] = 1.0 / self.time_scale_s;
+            sub.q[n..].fill(mu);
+            let b = &mut sub.b;
+            for (i, ci) in c.iter().enumerate() {
+                b[i] = -ci;
+            }
+            let mut row = m;
+            for _ in &self.fixed {
+                b[row] = 0.0;
+                row += 1;
+            }
+            for (gi, _) in &g {
+                b[row] = *gi;
+                row += 1;
+            }
+            for _ in 0..2 * nt + nc {
+                b[row] = 0.0;
+                row += 1;
+            }
+            for (i, upper) in &bounds {
+                b[row] = if *upper {
+                    (self.ub[*i] - z[*i]).max(0.0)
+                } else {
+                    (z[*i] - self.lb[*i]).max(0.0)
+                };
+                row += 1;
+            }
+            let step = match sub.solve() {
+                Ok(step) => step,
+                Err(QpFailure::Infeasible) => return Err(Failure::Infeasible { iteration: it }),
+                Err(QpFailure::Numerical) => {
+                    rho = (rho * 10.0).min(1e8);
+                    continue;
+                }
+            };
+            let slack: f64 = step.p[n..].iter().map(|v| v.abs()).sum();
+            let lam = step
+                .y_defects
+                .iter()
+                .chain(&step.y_clearance)
+                .fold(0.0_f64, |a, v| a.max(v.abs()));
+            let phi0 = self.tr.total(&z) / self.time_scale_s + mu * viol;
+            // Model decrease of the l1 merit: the linearised violation left is the slacks'.
+            let dphi = step.p[self.tr.d_col()] / self.time_scale_s - mu * (viol - slack);
+            let mut alpha = 1.0;
+            let mut accepted = None;
+            for _ in 0..12 {
+                let mut trial: Vec<f64> =
+                    z.iter().zip(&step.p).map(|(a, b)| a + alpha * b).collect();
+                self.project(&mut trial);
+                let phi = self.merit(&trial, mu, &mut c_trial);
+                if phi <= phi0 + 1e-4 * alpha * dphi.min(0.0) {
+                    accepted = Some(trial);
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            // Steering: a QP that needs its slacks asks for a larger penalty.
+            if slack > 0.5 * viol && slack > 1e-9 {
+                mu = (mu * 3.0).min(1e8);
+            }
+            mu = mu.max(1.5 * lam);
+            if std::env::var("COL_DEBUG").is_ok() {
+                eprintln!(
+                    "sqp {it}: T {:.6} viol {viol:.3e} kkt {kkt:.3e} alpha {} rho {rho:.1e} mu {mu:.1e} slack {slack:.1e} dphi {dphi:.2e}",
+                    self.tr.total(&z),
+                    if accepted.is_some() { alpha } else { 0.0 }
+                );
+            }
+            match accepted {
+                Some(trial) => {
+                    last_step = step
+                        .p
+                        .iter()
+                        .zip(&self.scale)
+                        .fold(0.0_f64, |a, (p, s)| a.max((alpha * p / s).abs()));
+                    last_decrease = (alpha * dphi).abs();
+                    z = trial;
+                    y = step.y_defects;
+                    nu = step.y_clearance;
+                    rho = if alpha >= 1.0 {
+                        (rho * 0.2).max(1e-8)
+                    } else if alpha < 0.25 {
+                        (rho * 4.0).min(1e8)
+                    } else {
+                        rho
+                    };
+                }
+                None => {
+                    rho = (rho * 10.0).min(1e8);
+                }
+            }
+        }
+        Err(Failure::NotConverged(outcome))
+    }
+}
