@@ -231,6 +231,13 @@ pub fn solve(
             let z0 = initial(problem, &nlp, chi_f, initial_guess);
             match nlp.solve(z0, &settings(options)) {
                 Ok(out) => {
+                    if std::env::var("COL_DEBUG_W").is_ok() {
+                        eprintln!(
+                            "winding {k} hyp {hyp}: T {} it {}",
+                            nlp.tr.total(&out.z),
+                            out.iterations
+                        );
+                    }
                     total_iterations += out.iterations;
                     let sol = finish(problem, &nlp, out, k, options);
                     match sol {
@@ -256,6 +263,13 @@ pub fn solve(
                     });
                 }
                 Err(Failure::NotConverged(out)) => {
+                    if std::env::var("COL_DEBUG_W").is_ok() {
+                        eprintln!(
+                            "winding {k} hyp {hyp}: not converged {} {}",
+                            out.defect_residual,
+                            nlp.tr.total(&out.z)
+                        );
+                    }
                     total_iterations += out.iterations;
                     last_error = Some(CollocationError::NotConverged {
                         iterations: out.iterations,

@@ -390,19 +390,60 @@ impl Nlp<'_> {
                 .iter()
                 .chain(&step.y_clearance)
                 .fold(0.0_f64, |a, v| a.max(v.abs()));
+            mu = mu.max(1.5 * lam);
             let phi0 = self.tr.total(&z) / self.time_scale_s + mu * viol;
             // Model decrease of the l1 merit: the linearised violation left is the slacks'.
             let dphi = step.p[self.tr.d_col()] / self.time_scale_s - mu * (viol - slack);
+            if viol_inf <= s.tol_defect && dphi.abs() <= s.tol_step {
+                // Feasible and the QP predicts no decrease: a KKT point (with the QP's
+                // multipliers).
+                let kkt = self.kkt_residual(&z, &a_trip, &step.y_defects, &step.y_clearance);
+                return Ok(Outcome {
+                    z: z.clone(),
+                    iterations: it + 1,
+                    defect_residual: viol_inf,
+                    kkt_residual: kkt,
+                });
+            }
             let mut alpha = 1.0;
             let mut accepted = None;
-            for _ in 0..12 {
-                let mut trial: Vec<f64> =
-                    z.iter().zip(&step.p).map(|(a, b)| a + alpha * b).collect();
+            let mut direction = step.p.clone();
+            for attempt in 0..13 {
+                let mut trial: Vec<f64> = z
+                    .iter()
+                    .zip(&direction)
+                    .map(|(a, b)| a + alpha * b)
+                    .collect();
                 self.project(&mut trial);
                 let phi = self.merit(&trial, mu, &mut c_trial);
                 if phi <= phi0 + 1e-4 * alpha * dphi.min(0.0) {
                     accepted = Some(trial);
                     break;
+                }
+                if attempt == 0 {
+                    // Second-order correction (N&W 18.51): re-solve with the defects at the
+                    // full step, `J p = J p_full - c(z + p_full)`, and try the corrected step
+                    // once at full length before backtracking (against the Maratos effect).
+                    let mut jp = vec![0.0; m];
+                    for &(r, col, v) in &a_trip {
+                        if r < m {
+                            jp[r] += v * step.p[col];
+                        }
+                    }
+                    for i in 0..m {
+                        sub.b[i] = jp[i] - c_trial[i];
+                    }
+                    if let Ok(soc) = sub.solve() {
+                        let mut trial: Vec<f64> =
+                            z.iter().zip(&soc.p).map(|(a, b)| a + b).collect();
+                        self.project(&mut trial);
+                        let phi = self.merit(&trial, mu, &mut c_trial);
+                        if phi <= phi0 + 1e-4 * dphi.min(0.0) {
+                            direction = soc.p;
+                            accepted = Some(trial);
+                            break;
+                        }
+                    }
                 }
                 alpha *= 0.5;
             }
@@ -420,8 +461,7 @@ impl Nlp<'_> {
             }
             match accepted {
                 Some(trial) => {
-                    last_step = step
-                        .p
+                    last_step = direction
                         .iter()
                         .zip(&self.scale)
                         .fold(0.0_f64, |a, (p, s)| a.max((alpha * p / s).abs()));
@@ -438,6 +478,9 @@ impl Nlp<'_> {
                     };
                 }
                 None => {
+                    // The multipliers still carry the curvature the next QP needs.
+                    y = step.y_defects;
+                    nu = step.y_clearance;
                     rho = (rho * 10.0).min(1e8);
                 }
             }
