@@ -151,16 +151,6 @@ impl Subproblem {
         };
         s.solve();
         let sol = &s.solution;
-        if std::env::var("COL_DEBUG").is_ok() {
-            eprintln!(
-                "qp: {:?} it {} time {:.2} ms n {} m {}",
-                sol.status,
-                sol.iterations,
-                sol.solve_time * 1e3,
-                self.q.len(),
-                self.b.len()
-            );
-        }
         match sol.status {
             // A step that is merely approximate is still judged by the line search.
             SolverStatus::Solved

@@ -116,8 +116,8 @@ impl Nlp<'_> {
             fixed[*i] = true;
         }
         let mut rows = Vec::new();
-        for i in 0..self.lb.len() {
-            if fixed[i] {
+        for (i, is_fixed) in fixed.iter().enumerate() {
+            if *is_fixed {
                 continue;
             }
             if self.ub[i].is_finite() {
@@ -450,14 +450,6 @@ impl Nlp<'_> {
             // Steering: a QP that needs its slacks asks for a larger penalty.
             if slack > 0.5 * viol && slack > 1e-9 {
                 mu = (mu * 3.0).min(1e8);
-            }
-            mu = mu.max(1.5 * lam);
-            if std::env::var("COL_DEBUG").is_ok() {
-                eprintln!(
-                    "sqp {it}: T {:.6} viol {viol:.3e} kkt {kkt:.3e} alpha {} rho {rho:.1e} mu {mu:.1e} slack {slack:.1e} dphi {dphi:.2e}",
-                    self.tr.total(&z),
-                    if accepted.is_some() { alpha } else { 0.0 }
-                );
             }
             match accepted {
                 Some(trial) => {
