@@ -26,6 +26,7 @@ mod verify;
 use crate::plan::trajectory::{self, LegProblem, Sample, Tolerance, Trajectory, Violation};
 use dynamics::Model;
 use nalgebra::Vector3;
+use rayon::prelude::*;
 use setup::{build, initial, lower_bound_s, phases};
 use sqp::{Failure, Nlp, Outcome};
 use std::f64::consts::TAU;
@@ -166,6 +167,7 @@ pub enum CollocationError {
 
 /// Flies `problem` in minimum time. `initial_guess` (e.g. the geometric generator's
 /// trajectory) is the warm start; without it, the straight-line policy of [`guess`].
+/// Windings after the first are solved in parallel (rayon's global pool).
 pub fn solve(
     problem: &LegProblem,
     options: &Options,
@@ -219,54 +221,65 @@ pub fn solve(
             break;
         }
         let phases = phases(problem, &breaks, hyp, options.intervals);
-        let mut best: Option<(Solution, Nlp)> = None;
-        for &(turn_bound_s, k) in &windings {
-            if best
-                .as_ref()
-                .is_some_and(|(b, _)| turn_bound_s >= b.duration_s)
-            {
-                continue;
-            }
+        let one = |k: i32| -> (usize, Result<Solution, CollocationError>) {
             let chi_f = base + TAU * f64::from(k);
             let nlp = build(problem, options, model, phases.clone(), chi_f);
             let z0 = initial(problem, &nlp, chi_f, initial_guess);
             match nlp.solve(z0, &settings(options)) {
-                Ok(out) => {
-                    total_iterations += out.iterations;
-                    let sol = finish(problem, &nlp, out, k, options);
-                    match sol {
-                        Ok(s) => {
-                            let better = best
-                                .as_ref()
-                                .is_none_or(|(b, _)| s.duration_s < b.duration_s - 1e-9);
-                            if better {
-                                best = Some((s, nlp));
-                            }
-                        }
-                        Err(e) => last_error = Some(e),
-                    }
-                }
-                Err(Failure::Infeasible { iteration }) => {
-                    total_iterations += iteration;
-                    last_error = Some(CollocationError::Infeasible {
+                Ok(out) => (out.iterations, finish(problem, &nlp, out, k, options)),
+                Err(Failure::Infeasible { iteration }) => (
+                    iteration,
+                    Err(CollocationError::Infeasible {
                         reason: format!(
                             "the linearised subproblem has no solution (SQP iteration \
                              {iteration}, winding {k}, {} wind phase(s))",
                             hyp + 1
                         ),
-                    });
-                }
-                Err(Failure::NotConverged(out)) => {
-                    total_iterations += out.iterations;
-                    last_error = Some(CollocationError::NotConverged {
+                    }),
+                ),
+                Err(Failure::NotConverged(out)) => (
+                    out.iterations,
+                    Err(CollocationError::NotConverged {
                         iterations: out.iterations,
                         defect_residual: out.defect_residual,
                         kkt_residual: out.kkt_residual,
-                    });
+                    }),
+                ),
+            }
+        };
+        // The shortest winding first; the others that its duration does not rule out in
+        // parallel (independent programs; the choice below does not depend on their order).
+        let mut results = Vec::with_capacity(windings.len());
+        if let Some(&(_, k)) = windings.first() {
+            results.push(one(k));
+        }
+        let bound = results
+            .first()
+            .and_then(|(_, r)| r.as_ref().ok())
+            .map_or(f64::INFINITY, |s| s.duration_s);
+        let rest: Vec<i32> = windings
+            .iter()
+            .skip(1)
+            .filter(|(turn_bound_s, _)| *turn_bound_s < bound)
+            .map(|(_, k)| *k)
+            .collect();
+        results.extend(rest.par_iter().map(|k| one(*k)).collect::<Vec<_>>());
+        let mut best: Option<Solution> = None;
+        for (iterations, r) in results {
+            total_iterations += iterations;
+            match r {
+                Ok(s) => {
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| s.duration_s < b.duration_s - 1e-9)
+                    {
+                        best = Some(s);
+                    }
                 }
+                Err(e) => last_error = Some(e),
             }
         }
-        if let Some((mut s, _)) = best {
+        if let Some(mut s) = best {
             s.total_iterations = total_iterations;
             return Ok(s);
         }
