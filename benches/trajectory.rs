@@ -85,6 +85,7 @@ fn main() -> Result<(), String> {
                     "winding": s.winding,
                     "iterations": s.iterations,
                     "total_iterations": s.total_iterations,
+                    "failed_windings": s.failed_windings,
                     "defect_residual": s.defect_residual,
                     "kkt_residual": s.kkt_residual,
                     "reintegration_error_m": s.reintegration_error_m,

@@ -119,6 +119,10 @@ pub struct Solution {
     pub phase_durations_s: Vec<f64>,
     /// SQP iterations over every winding and wind hypothesis tried.
     pub total_iterations: usize,
+    /// Windings of the winning wind hypothesis that failed (did not converge, or were
+    /// refused by the checks): the result is the fastest of the others, so a failed winding
+    /// could have been faster.
+    pub failed_windings: Vec<i32>,
 }
 
 /// Why no trajectory was produced.
@@ -264,9 +268,19 @@ pub fn solve(
             .map(|(_, k)| *k)
             .collect();
         results.extend(rest.par_iter().map(|k| one(*k)).collect::<Vec<_>>());
+        let tried: Vec<i32> = windings
+            .first()
+            .map(|w| w.1)
+            .into_iter()
+            .chain(rest)
+            .collect();
         let mut best: Option<Solution> = None;
-        for (iterations, r) in results {
+        let mut failed = Vec::new();
+        for (k, (iterations, r)) in tried.into_iter().zip(results) {
             total_iterations += iterations;
+            if r.is_err() {
+                failed.push(k);
+            }
             match r {
                 Ok(s) => {
                     if best
@@ -281,6 +295,7 @@ pub fn solve(
         }
         if let Some(mut s) = best {
             s.total_iterations = total_iterations;
+            s.failed_windings = failed;
             return Ok(s);
         }
     }
@@ -391,5 +406,6 @@ fn finish(
         winding,
         phase_durations_s: tr.durations(z),
         total_iterations: out.iterations,
+        failed_windings: Vec::new(),
     })
 }

@@ -157,6 +157,7 @@ fn s2_matches_the_peer_and_respects_every_limit() {
             s.duration_s
         );
         assert_eq!(s.winding, 0);
+        assert!(s.failed_windings.is_empty());
         assert!(s.defect_residual <= o.tol_defect);
         assert!(s.reintegration_error_m <= o.reintegration_tol_m);
         assert_respects(&s, &p);
@@ -193,6 +194,11 @@ fn s1_constant_winds_match_the_peer_with_the_fastest_winding() {
             s.duration_s
         );
         assert_eq!(s.winding, k, "Wx {wx}");
+        assert!(
+            s.failed_windings.is_empty(),
+            "Wx {wx}: {:?}",
+            s.failed_windings
+        );
     }
 }
 
