@@ -10,6 +10,7 @@
 //! - [`collocation`]: the free-final-time optimal control problem by direct collocation, solved
 //!   by sequential quadratic programming with clarabel.
 
+pub mod collocation;
 pub mod compile;
 pub mod geometric;
 pub mod matrix;
