@@ -4,7 +4,8 @@
 //! - Track missions: the reference of `plan::track`, sampled every [`TRACK_SAMPLE_S`] and at
 //!   every segment start; no tours.
 //! - Waypoint missions: one tour, the base then the waypoints in order (no return), each leg the
-//!   minimum-time trajectory of the mission's `planner { trajectory ... }` method, planned with
+//!   minimum-time trajectory of the mission's `planner { trajectory ... }` method (`optimal`:
+//!   collocation warm-started from the fast leg; `fast`: the geometric generator), planned with
 //!   the forecast wind of its start time; legs follow each other without pause.
 //! - Inspection missions: routed tours (issue 6: not yet compiled here).
 //!
@@ -12,6 +13,7 @@
 //! autopilot is fed by it, `docs/control.md`), with the mission's operating points or points
 //! chosen along every sample of the plan; the 9-state law for an airship.
 
+use super::collocation::{self, CollocationError};
 use super::geometric::{self, GeometricError};
 use super::matrix;
 use super::track::TrackReference;
@@ -111,7 +113,7 @@ pub enum PlanError {
         to: String,
         #[source]
         #[diagnostic_source]
-        source: GeometricError,
+        source: LegFailure,
     },
     #[error("controller synthesis: {0}")]
     #[diagnostic(
@@ -122,6 +124,17 @@ pub enum PlanError {
     #[error("inspection missions need the router, which is not part of `plan` yet")]
     #[diagnostic(code(plan::routing_unavailable))]
     RoutingUnavailable,
+}
+
+/// Why one leg has no trajectory: the planner's own diagnostic.
+#[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
+pub enum LegFailure {
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Fast(GeometricError),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Optimal(Box<CollocationError>),
 }
 
 /// Compiles a checked mission (the plan stage's entry point).
@@ -226,16 +239,25 @@ fn waypoint_tour(
             start_s: clock_s,
             obstacles: &mission.obstacles,
         };
-        let trajectory = geometric::plan(&problem).map_err(|source| PlanError::Leg {
+        let leg_error = |source| PlanError::Leg {
             from: nodes[from].name.clone(),
             to: nodes[to].name.clone(),
             source,
-        })?;
+        };
+        let fast = geometric::plan(&problem);
+        let method = mission.planner.trajectory;
+        let trajectory = match method {
+            TrajectoryMethod::Fast => fast.map_err(|e| leg_error(LegFailure::Fast(e)))?,
+            // Warm-started from the fast leg when there is one (collocation falls back to its
+            // own straight-line guess otherwise).
+            TrajectoryMethod::Optimal => optimal_leg(&problem, mission, fast.as_ref().ok())
+                .map_err(|e| leg_error(LegFailure::Optimal(Box::new(e))))?,
+        };
         let leg = Leg {
             from,
             to,
             start_s: clock_s,
-            method: TrajectoryMethod::Fast,
+            method,
             trajectory,
         };
         clock_s += leg.trajectory.duration_s() + nodes[to].dwell_s;
@@ -246,6 +268,31 @@ fn waypoint_tour(
         legs,
         flight_time_s: clock_s,
     })
+}
+
+/// Most doublings of the collocation grid when a leg's re-integration misses its tolerance.
+pub const MAX_REFINEMENTS: u32 = 2;
+
+/// The optimal leg: collocation on the mission's `intervals`, warm-started from `guess`; when
+/// the RK4 re-integration misses its tolerance (the grid is too coarse for a long leg: the
+/// trapezoidal error grows as h^2), the grid is doubled, warm-started from the coarser
+/// solution, at most [`MAX_REFINEMENTS`] times. Any other failure, or a miss on the finest
+/// grid, is the leg's error.
+fn optimal_leg(
+    problem: &LegProblem,
+    mission: &Mission,
+    guess: Option<&Trajectory>,
+) -> Result<Trajectory, CollocationError> {
+    let mut options = collocation::Options::from_planner(&mission.planner);
+    let mut result = collocation::solve(problem, &options, guess);
+    for _ in 0..MAX_REFINEMENTS {
+        let Err(CollocationError::Reintegration { .. }) = &result else {
+            break;
+        };
+        options.intervals *= 2;
+        result = collocation::solve(problem, &options, guess);
+    }
+    result.map(|s| s.trajectory)
 }
 
 /// The controller gains (module doc).
