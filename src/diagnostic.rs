@@ -107,6 +107,14 @@ pub fn to_json(source: &str, problem: &Problem, deny_warnings: bool) -> JsonDiag
 /// Renders a problem for people, with the source excerpt. `color` for terminals; without it the
 /// output is plain Unicode, stable for snapshot tests.
 pub fn render(file_name: &str, source: &str, problem: &Problem, color: bool) -> String {
+    render_diagnostic(file_name, source, problem.clone(), color)
+}
+
+/// Any stage's diagnostic rendered like [`render`]'s (plan, emit and route errors).
+pub fn render_diagnostic<D>(file_name: &str, source: &str, problem: D, color: bool) -> String
+where
+    D: Diagnostic + Send + Sync + 'static,
+{
     use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource};
     let theme = if color {
         GraphicalTheme::unicode()
@@ -116,12 +124,16 @@ pub fn render(file_name: &str, source: &str, problem: &Problem, color: bool) -> 
     let handler = GraphicalReportHandler::new_themed(theme)
         .with_width(100)
         .with_links(false);
-    let report = miette::Report::new(problem.clone())
+    let fallback = format!(
+        "{}: {problem}\n",
+        problem.code().map(|c| c.to_string()).unwrap_or_default()
+    );
+    let report = miette::Report::new(problem)
         .with_source_code(NamedSource::new(file_name, source.to_string()));
     let mut out = String::new();
     match handler.render_report(&mut out, report.as_ref()) {
         Ok(()) => out,
-        Err(_) => format!("{}: {problem}\n", problem.code_string()),
+        Err(_) => fallback,
     }
 }
 

@@ -2,7 +2,7 @@
 //! All I/O lives here; the library is pure.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use missionc::diagnostic::{render, to_json, JsonFile};
+use missionc::diagnostic::{render, render_diagnostic, to_json, JsonFile};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,6 +32,24 @@ enum Command {
         #[arg(long)]
         deny_warnings: bool,
     },
+    /// Compile a mission into its reference plan with controller gains (JSON).
+    Plan {
+        /// The .mission file.
+        file: PathBuf,
+        /// Write the plan here (atomically: a temporary file renamed into place) instead of
+        /// standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = PlanFormat::Json)]
+        format: PlanFormat,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum PlanFormat {
+    /// The `missionc.plan/1` document (docs/plan-format.md).
+    Json,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -52,11 +70,96 @@ fn main() -> ExitCode {
             format,
             deny_warnings,
         } => check(&files, format, deny_warnings),
+        Command::Plan {
+            file,
+            output,
+            format,
+        } => plan(&file, output.as_deref(), format),
     }
 }
 
+fn color() -> bool {
+    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+}
+
+fn plan(file: &std::path::Path, output: Option<&std::path::Path>, format: PlanFormat) -> ExitCode {
+    let name = file.display().to_string();
+    let source = match std::fs::read_to_string(file) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: cannot read {name}: {e}");
+            return ExitCode::from(EXIT_USAGE);
+        }
+    };
+    let outcome = missionc::check_source(&source);
+    for p in outcome.problems.iter() {
+        eprint!("{}", render(&name, &source, p, color()));
+    }
+    let has_errors = outcome.has_errors();
+    let Some(mission) = outcome.mission.filter(|_| !has_errors) else {
+        return ExitCode::from(EXIT_ERRORS);
+    };
+    let compiled = match missionc::plan::compile(&mission) {
+        Ok(p) => p,
+        Err(e) => {
+            eprint!("{}", render_diagnostic(&name, &source, e, color()));
+            return ExitCode::from(EXIT_ERRORS);
+        }
+    };
+    let text = match format {
+        PlanFormat::Json => missionc::emit::plan_json(&compiled),
+    };
+    let text = match text {
+        Ok(t) => t,
+        Err(e) => {
+            eprint!("{}", render_diagnostic(&name, &source, e, color()));
+            return ExitCode::from(EXIT_ERRORS);
+        }
+    };
+    match output {
+        None => {
+            let mut stdout = std::io::stdout().lock();
+            if stdout.write_all(text.as_bytes()).is_err() {
+                return ExitCode::from(EXIT_USAGE);
+            }
+        }
+        Some(path) => {
+            if let Err(e) = write_atomic(path, text.as_bytes()) {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return ExitCode::from(EXIT_USAGE);
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+/// Writes `bytes` to a temporary file beside `path`, flushes it to disk and renames it over
+/// `path`: readers see the old file or the whole new one, never a part (an interrupted run
+/// leaves at most the temporary file, which is removed on any error here).
+fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "plan".into());
+    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
 fn check(files: &[PathBuf], format: Format, deny_warnings: bool) -> ExitCode {
-    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    let color = color();
     let (mut errors, mut warnings, mut io_failed, mut checked) = (0usize, 0usize, false, 0usize);
     let mut stdout = std::io::stdout().lock();
     for path in files {

@@ -299,38 +299,46 @@ fn optimal_leg(
 fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<ControllerPlan, PlanError> {
     let c = &mission.control;
     let diag = |d: &[f64]| DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(d));
-    let (r, operating_points) = match &mission.vehicle.kind {
+    let magnitude = |lo: f64, hi: f64| lo.abs().max(hi.abs());
+    match &mission.vehicle.kind {
         VehicleKind::Airship(_) => {
             let fallback = samples.first().copied().unwrap_or((0.0, 0.0, 1.0));
             let law = synthesis::airship_law(mission, fallback)?;
             let l = law.model.limits();
-            let m = |i: ir::Interval| i.min.abs().max(i.max.abs());
             let umax = [
-                m(l.thrust_rate_n_per_s),
-                m(l.bank_rate_radps),
-                m(l.attack_rate_radps),
+                magnitude(l.thrust_rate_n_per_s.min, l.thrust_rate_n_per_s.max),
+                magnitude(l.bank_rate_radps.min, l.bank_rate_radps.max),
+                magnitude(l.attack_rate_radps.min, l.attack_rate_radps.max),
             ];
             let (gamma, chi, v) = c
                 .operating_points
                 .first()
                 .map_or(fallback, |o| (o.path_angle_rad, o.heading_rad, o.speed_mps));
-            let p = DMatrix::from_column_slice(9, 9, law.p.as_slice());
-            (
-                r_matrix(c.r_scale, &umax),
-                vec![OperatingGain {
+            Ok(ControllerPlan {
+                q: diag(&c.q_diag),
+                r: r_matrix(c.r_scale, &umax),
+                m: diag(&c.m_diag),
+                operating_points: vec![OperatingGain {
                     path_angle_rad: gamma,
                     heading_rad: chi,
                     speed_mps: v,
-                    p,
+                    p: DMatrix::from_column_slice(9, 9, law.p.as_slice()),
                 }],
-            )
+            })
         }
         VehicleKind::PointMass | VehicleKind::Quadrotor(_) => {
             let law = synthesis::kinematic_law(mission, samples)?;
             let l = &law.limits;
-            let m = |(lo, hi): (f64, f64)| lo.abs().max(hi.abs());
-            let umax = [m(l.climb_rate_radps), m(l.turn_rate_radps), m(l.accel_mps2)];
-            let points = law
+            let umax = [
+                magnitude(l.climb_rate_radps.0, l.climb_rate_radps.1),
+                magnitude(l.turn_rate_radps.0, l.turn_rate_radps.1),
+                magnitude(l.accel_mps2.0, l.accel_mps2.1),
+            ];
+            // A planar mission's law is the planar model's (x, y, chi, V; controls chi', V'):
+            // the plan gives its 4 x 4 Q, M and P and 2 x 2 R.
+            let keep = kinematic_rows(mission);
+            let controls: &[usize] = if keep.len() == 4 { &[1, 2] } else { &[0, 1, 2] };
+            let operating_points = law
                 .schedule
                 .points
                 .iter()
@@ -338,21 +346,36 @@ fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<Controll
                     path_angle_rad: g.path_angle_rad,
                     heading_rad: g.heading_rad,
                     speed_mps: g.speed_mps,
-                    p: DMatrix::from_column_slice(6, 6, g.p.as_slice()),
+                    p: reduce(&DMatrix::from_column_slice(6, 6, g.p.as_slice()), keep),
                 })
                 .collect();
-            (r_matrix(c.r_scale, &umax), points)
+            Ok(ControllerPlan {
+                q: reduce(&diag(&c.q_diag), keep),
+                r: reduce(&r_matrix(c.r_scale, &umax), controls),
+                m: reduce(&diag(&c.m_diag), keep),
+                operating_points,
+            })
         }
-    };
-    Ok(ControllerPlan {
-        q: diag(&c.q_diag),
-        r,
-        m: diag(&c.m_diag),
-        operating_points,
-    })
+    }
 }
 
-/// `R = R_scale diag(1 / u_max^2)` (thesis 4.32).
+/// The kinematic law's state rows the plan gives: all six, or x, y, chi, V for a planar
+/// mission.
+fn kinematic_rows(mission: &Mission) -> &'static [usize] {
+    if mission.limits.vertical.is_none() {
+        &[0, 1, 4, 5]
+    } else {
+        &[0, 1, 2, 3, 4, 5]
+    }
+}
+
+/// The rows and columns `keep` of a square matrix.
+fn reduce(m: &DMatrix<f64>, keep: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(keep.len(), keep.len(), |i, j| m[(keep[i], keep[j])])
+}
+
+/// `R = R_scale diag(1 / u_max^2)` (thesis 4.32); a zero `u_max` (a planar mission's climb
+/// rate) is left out by the caller.
 fn r_matrix(r_scale: f64, umax: &[f64; 3]) -> DMatrix<f64> {
     DMatrix::from_fn(3, 3, |i, j| {
         if i == j {

@@ -107,3 +107,34 @@ fn many_files_one_summary() {
         stdout(&out)
     );
 }
+
+#[test]
+fn plan_writes_the_json_plan_to_stdout_or_atomically_to_a_file() {
+    let out = missionc(&["plan", "missions/tracking-line.mission"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let plan: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("JSON");
+    assert_eq!(plan["schema"], "missionc.plan/1");
+    assert_eq!(plan["vehicle"]["kind"], "point_mass");
+    assert!(plan["reference"]["samples"].as_array().is_some_and(|s| s.len() > 1000));
+    // -o: the same bytes in the file, nothing else left in the folder.
+    let dir = std::env::temp_dir().join(format!("missionc-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("plan.json");
+    let path_str = path.to_string_lossy().into_owned();
+    let written = missionc(&["plan", "missions/tracking-line.mission", "-o", &path_str]);
+    assert_eq!(written.status.code(), Some(0), "{}", stderr(&written));
+    assert_eq!(std::fs::read_to_string(&path).ok(), Some(stdout(&out)));
+    let entries: Vec<_> = std::fs::read_dir(&dir).expect("listing").collect();
+    assert_eq!(entries.len(), 1, "only the plan is left");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn plan_refuses_invalid_missions_and_missing_files() {
+    let bad = missionc(&["plan", "tests/data/diag/unit_mismatch_speed_in_deg.mission"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(stderr(&bad).contains("mission::unit_mismatch"), "{}", stderr(&bad));
+    assert_eq!(stdout(&bad), "");
+    let missing = missionc(&["plan", "missions/no-such-file.mission"]);
+    assert_eq!(missing.status.code(), Some(2));
+}
