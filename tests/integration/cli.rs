@@ -115,7 +115,9 @@ fn plan_writes_the_json_plan_to_stdout_or_atomically_to_a_file() {
     let plan: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("JSON");
     assert_eq!(plan["schema"], "missionc.plan/1");
     assert_eq!(plan["vehicle"]["kind"], "point_mass");
-    assert!(plan["reference"]["samples"].as_array().is_some_and(|s| s.len() > 1000));
+    assert!(plan["reference"]["samples"]
+        .as_array()
+        .is_some_and(|s| s.len() > 1000));
     // -o: the same bytes in the file, nothing else left in the folder.
     let dir = std::env::temp_dir().join(format!("missionc-plan-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -133,7 +135,11 @@ fn plan_writes_the_json_plan_to_stdout_or_atomically_to_a_file() {
 fn plan_refuses_invalid_missions_and_missing_files() {
     let bad = missionc(&["plan", "tests/data/diag/unit_mismatch_speed_in_deg.mission"]);
     assert_eq!(bad.status.code(), Some(1));
-    assert!(stderr(&bad).contains("mission::unit_mismatch"), "{}", stderr(&bad));
+    assert!(
+        stderr(&bad).contains("mission::unit_mismatch"),
+        "{}",
+        stderr(&bad)
+    );
     assert_eq!(stdout(&bad), "");
     let missing = missionc(&["plan", "missions/no-such-file.mission"]);
     assert_eq!(missing.status.code(), Some(2));
