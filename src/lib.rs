@@ -7,6 +7,7 @@ pub mod diagnostic;
 pub mod ir;
 pub mod model;
 pub mod plan;
+pub mod route;
 pub mod sim;
 pub mod span;
 mod suggest;
