@@ -178,6 +178,7 @@ impl<'a> LocalSearch<'a> {
             travel += inst.travel(from, to);
             reverse += inst.travel(to, from);
             position += 1;
+            debug_assert!(position <= self.nodes.len(), "tour {r} loops");
         }
         let route = &mut self.routes[r];
         route.clients = position - 1;
@@ -224,12 +225,18 @@ impl<'a> LocalSearch<'a> {
                     if loop_id > 0 && changed <= last_tested {
                         continue;
                     }
+                    #[cfg(test)]
+                    let before = self.total();
                     if self.client_moves(u, v) {
+                        #[cfg(test)]
+                        self.assert_improved(before);
                         completed = false;
                         continue;
                     }
                     let pv = self.nodes[v].prev;
                     if self.nodes[pv].depot && self.depot_moves(u, pv) {
+                        #[cfg(test)]
+                        self.assert_improved(before);
                         completed = false;
                     }
                 }
@@ -248,6 +255,22 @@ impl<'a> LocalSearch<'a> {
             }
             loop_id += 1;
         }
+    }
+
+    /// Tests: every applied move must lower the recomputed penalised cost (a mispriced move
+    /// could otherwise cycle forever).
+    #[cfg(test)]
+    fn total(&self) -> f64 {
+        self.routes.iter().map(|r| r.cost).sum()
+    }
+
+    #[cfg(test)]
+    fn assert_improved(&self, before: f64) {
+        let after = self.total();
+        assert!(
+            after < before - IMPROVEMENT / 2.0,
+            "a move raised the cost: {before} -> {after}"
+        );
     }
 
     fn client_moves(&mut self, u: usize, v: usize) -> bool {
@@ -373,9 +396,10 @@ impl<'a> LocalSearch<'a> {
                 self.t(v, x) + self.t(x, u) + self.t(u, y) - self.t(v, y),
             )
         } else {
+            // The arc (u, x) moves with the pair: it counts in each tour's duration.
             (
-                self.t(pu, nx) - self.t(pu, u) - self.t(x, nx),
-                self.t(v, u) + self.t(x, y) - self.t(v, y),
+                self.t(pu, nx) - self.t(pu, u) - self.t(u, x) - self.t(x, nx),
+                self.t(v, u) + self.t(u, x) + self.t(x, y) - self.t(v, y),
             )
         };
         let load = self.demand(u) + self.demand(x);
@@ -399,8 +423,12 @@ impl<'a> LocalSearch<'a> {
     fn delta_exchange(&self, ua: usize, za: usize, ub: usize, zb: usize) -> f64 {
         let (pa, na) = (self.nodes[ua].prev, self.nodes[za].next);
         let (pb, nb) = (self.nodes[ub].prev, self.nodes[zb].next);
-        let da = self.t(pa, ub) + self.t(zb, na) - self.t(pa, ua) - self.t(za, na);
-        let db = self.t(pb, ua) + self.t(za, nb) - self.t(pb, ub) - self.t(zb, nb);
+        // The segments' inner arcs move with them (they cancel within one tour).
+        let inner =
+            |first: usize, last: usize| self.nodes[last].cum_travel - self.nodes[first].cum_travel;
+        let (ia, ib) = (inner(ua, za), inner(ub, zb));
+        let da = self.t(pa, ub) + self.t(zb, na) - self.t(pa, ua) - self.t(za, na) + ib - ia;
+        let db = self.t(pb, ua) + self.t(za, nb) - self.t(pb, ub) - self.t(zb, nb) + ia - ib;
         let (ra, rb) = (self.nodes[ua].route, self.nodes[ub].route);
         if ra == rb {
             return self.delta_one(ra, self.routes[ra].travel + da + db);
@@ -654,7 +682,8 @@ pub(crate) mod tests {
                     .collect()
             })
             .collect();
-        Instance::new(m, vec![5.0; n + 1]).unwrap()
+        let service = (0..=n).map(|_| (10.0 * rng.unit()).round()).collect();
+        Instance::new(m, service).unwrap()
     }
 
     fn penalised(inst: &Instance, p: &Penalties, routes: &[Vec<usize>]) -> f64 {
