@@ -5,4 +5,5 @@ mod cli;
 mod diagnostics;
 mod examples;
 mod robustness;
+mod route;
 mod tracking;
