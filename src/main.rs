@@ -132,10 +132,15 @@ fn route(
     let routes = solution.labelled_routes(&parsed.instance);
     let mut stdout = std::io::stdout().lock();
     if json {
-        let report = serde_json::json!({"cost": solution.cost, "routes": routes, "seconds": seconds});
+        let report =
+            serde_json::json!({"cost": solution.cost, "routes": routes, "seconds": seconds});
         let _ = writeln!(stdout, "{report}");
     } else {
-        let proven = if solution.proven_optimal { " (proven optimal)" } else { "" };
+        let proven = if solution.proven_optimal {
+            " (proven optimal)"
+        } else {
+            ""
+        };
         let _ = writeln!(stdout, "cost {:.6}{proven}", solution.cost);
         let _ = writeln!(stdout, "{} tours, {seconds:.2} s", routes.len());
         for (k, r) in routes.iter().enumerate() {
