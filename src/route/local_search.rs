@@ -521,10 +521,9 @@ impl<'a> LocalSearch<'a> {
         self.nodes[x].prev = here;
         self.nodes[x].next = y;
         while here != v {
-            let following = self.nodes[here].next;
-            self.nodes[here].next = self.nodes[here].prev;
-            self.nodes[here].prev = following;
-            here = following;
+            let node = &mut self.nodes[here];
+            std::mem::swap(&mut node.next, &mut node.prev);
+            here = node.prev;
         }
         self.nodes[v].next = self.nodes[v].prev;
         self.nodes[v].prev = u;

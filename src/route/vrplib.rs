@@ -47,6 +47,10 @@ pub struct Vrplib {
 }
 
 type Token<'a> = (&'a str, Span);
+type Scanned<'a> = (
+    BTreeMap<&'a str, Header<'a>>,
+    BTreeMap<&'a str, Section<'a>>,
+);
 
 struct Header<'a> {
     value: &'a str,
@@ -126,9 +130,7 @@ fn integer((text, span): Token<'_>, what: &str) -> Result<usize, VrplibError> {
 }
 
 /// Splits the text into headers and sections.
-fn scan(
-    text: &str,
-) -> Result<(BTreeMap<&str, Header<'_>>, BTreeMap<&str, Section<'_>>), VrplibError> {
+fn scan(text: &str) -> Result<Scanned<'_>, VrplibError> {
     let mut headers: BTreeMap<&str, Header> = BTreeMap::new();
     let mut sections: BTreeMap<&str, Section> = BTreeMap::new();
     let mut current: Option<&str> = None;
@@ -582,7 +584,7 @@ mod tests {
         assert_eq!((v.name.as_str(), v.problem_type.as_str()), ("t", "DCVRP"));
         // Depot is node 3 -> index 0; clients 1 and 2 follow.
         assert_eq!((i.id(0), i.id(1), i.id(2)), (3, 1, 2));
-        assert_eq!(i.travel(0, 1), 1.0);
+        assert!((i.travel(0, 1) - 1.0).abs() < 1e-15);
         assert!((i.travel(0, 2) - 34f64.sqrt()).abs() < 1e-12);
         assert_eq!((i.service(0), i.service(1)), (0.0, 2.0));
         assert_eq!(

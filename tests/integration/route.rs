@@ -80,7 +80,8 @@ fn fixed_fleet_acvrp_reaches_its_optimum() {
     let solution = route::solve(&instance, &iterations(1500, 1)).expect("solvable");
     assert_valid(&instance, &solution);
     assert!(solution.routes.len() <= 2);
-    assert_eq!(solution.cost, 1406.0);
+    // An integer matrix: the sum is exact.
+    assert!((solution.cost - 1406.0).abs() < 1e-9, "{}", solution.cost);
 }
 
 #[test]
