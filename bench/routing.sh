@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# Routing benchmark: `missionc route` at 2 s and 10 s (seed 1) on the instances of
-# ../shared/bench/routing/, against their best-known (or optimal) values. Prints a markdown
-# table: instance, best-known, cost and gap at 2 s and at 10 s, and whether the independent
-# checker (../shared/bench/peers/routing/check.py, when present) accepts the 10 s routes.
+# Routing benchmark: `missionc route` at 2 s and 10 s on the instances of
+# ../shared/bench/routing/, against their best-known (or optimal) values. Each budget is run
+# with seeds 1..RUNS (default 3) and the median cost is reported. Prints a markdown table:
+# instance, best-known, median cost and gap at 2 s and at 10 s, and whether the independent
+# checker (../shared/bench/peers/routing/check.py, when present) accepts every run's routes.
 # "CMTk nocap" rows drop the capacity (`--ignore-capacity`: duration + service only) and are
 # compared with the capacity-free references of ../shared/bench/routing/README.md.
-# Usage: bench/routing.sh [TIME1 TIME2]  (default 2 10). Runs one instance at a time.
+# Usage: [RUNS=3] bench/routing.sh [TIME1 TIME2]  (default 2 10). Runs one solve at a time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${ROUTING_BENCH:-../shared/bench/routing}
 CHECK=../shared/bench/peers/routing/check.py
 T1=${1:-2}
 T2=${2:-10}
+RUNS=${RUNS:-3}
 cargo build --release --quiet
 BIN=target/release/missionc
 TMP=$(mktemp -d)
@@ -44,29 +46,33 @@ bridge-n030|bridge/bridge-n030.vrp||224.075
 bridge-n080|bridge/bridge-n080.vrp||328.970
 "
 
-cost() { python3 -c 'import json,sys; print("%.3f" % json.load(open(sys.argv[1]))["cost"])' "$1"; }
+median() { python3 -c 'import json,sys,statistics; print("%.3f" % statistics.median(json.load(open(f))["cost"] for f in sys.argv[1:]))' "$@"; }
 gap() { python3 -c 'import sys; c,r=map(float,sys.argv[1:]); print("%+.2f %%" % (100*(c-r)/r))' "$1" "$2"; }
 
-echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores)"
+echo "median of $RUNS seeds; load average at start: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores)"
 echo
-echo "| instance | best-known | ${T1} s | gap | ${T2} s | gap | checker |"
+echo "| instance | best-known | ${T1} s (median) | gap | ${T2} s (median) | gap | checker |"
 echo "| --- | ---: | ---: | ---: | ---: | ---: | --- |"
 echo "$ROWS" | while IFS='|' read -r name file flags ref; do
   [ -z "$name" ] && continue
   row="| $name | $ref"
+  verdict="-"
+  [ -f "$CHECK" ] && verdict=ok
+  variant=orig
+  [ -n "$flags" ] && variant=nocap
   for t in "$T1" "$T2"; do
-    out="$TMP/$t.json"
-    # shellcheck disable=SC2086
-    "$BIN" route "$B/$file" --time-limit "$t" --seed 1 --json $flags >"$out"
-    c=$(cost "$out")
+    for seed in $(seq 1 "$RUNS"); do
+      out="$TMP/$t.$seed.json"
+      # shellcheck disable=SC2086
+      "$BIN" route "$B/$file" --time-limit "$t" --seed "$seed" --json $flags >"$out"
+      if [ -f "$CHECK" ] && ! python3 "$CHECK" "$B/$file" "$out" --variant "$variant" >/dev/null; then
+        verdict=INFEASIBLE
+      fi
+    done
+    c=$(median "$TMP/$t".*.json)
+    rm -f "$TMP/$t".*.json
     row="$row | $c | $(gap "$c" "$ref")"
   done
-  verdict="-"
-  if [ -f "$CHECK" ]; then
-    variant=orig
-    [ -n "$flags" ] && variant=nocap
-    if python3 "$CHECK" "$B/$file" "$out" --variant "$variant" >/dev/null; then verdict=ok; else verdict=INFEASIBLE; fi
-  fi
   echo "$row | $verdict |"
 done
 echo
