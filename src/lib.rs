@@ -8,6 +8,7 @@ pub mod emit;
 pub mod ir;
 pub mod model;
 pub mod plan;
+pub mod route;
 pub mod sim;
 pub mod span;
 mod suggest;

@@ -7,7 +7,7 @@
 //!   minimum-time trajectory of the mission's `planner { trajectory ... }` method (`optimal`:
 //!   collocation warm-started from the fast leg; `fast`: the geometric generator), planned with
 //!   the forecast wind of its start time; legs follow each other without pause.
-//! - Inspection missions: routed tours (issue 6: not yet compiled here).
+//! - Inspection missions: routed tours (`plan::tours`: matrix, routing, refinement).
 //!
 //! Controller: the kinematic RCLF law for point-mass and quadrotor vehicles (the quadrotor's
 //! autopilot is fed by it, `docs/control.md`), with the mission's operating points or points
@@ -121,9 +121,38 @@ pub enum PlanError {
         help("the Riccati equation needs a stabilisable linearisation at every operating point; check the control block and the limits")
     )]
     Controller(#[from] SynthesisError),
-    #[error("inspection missions need the router, which is not part of `plan` yet")]
-    #[diagnostic(code(plan::routing_unavailable))]
-    RoutingUnavailable,
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Route(#[from] crate::route::RouteError),
+    #[error("no trajectory {direction} `{point}`{}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
+    #[diagnostic(
+        code(plan::isolated_point),
+        help("in the forecast wind the vehicle cannot leave or reach this configuration without entering an obstacle's clearance (the kinematic model cannot hover); move the point away from the obstacle or turn it so that the wind carries the vehicle away")
+    )]
+    Isolated {
+        point: String,
+        direction: &'static str,
+        reason: Option<GeometricError>,
+    },
+    #[error("the router kept the leg `{from}` -> `{to}`, which no trajectory connects")]
+    #[diagnostic(
+        code(plan::blocked_leg),
+        help("some points cannot be left or reached in the forecast wind without entering an obstacle's clearance; move or re-orient them")
+    )]
+    Blocked { from: String, to: String },
+    #[error(
+        "the tour {tour:?} takes {flight_time_s:.1} s with its refined trajectories, more than the endurance {endurance_s:.1} s, after {} routing rounds",
+        super::tours::MAX_ROUNDS
+    )]
+    #[diagnostic(
+        code(plan::endurance_broken),
+        help("raise the endurance or shorten the dwells; the refined legs are slower than the fast generator's estimates")
+    )]
+    EnduranceBroken {
+        tour: Vec<String>,
+        flight_time_s: f64,
+        endurance_s: f64,
+    },
 }
 
 /// Why one leg has no trajectory: the planner's own diagnostic.
@@ -147,18 +176,26 @@ pub fn compile(mission: &Mission) -> Result<Plan, PlanError> {
         dwell_s: mission.base.dwell_s,
     };
     let mut nodes = vec![base];
+    let mut matrix_seconds = None;
     let (tours, reference) = match &mission.task {
         Task::Track(track) => (Vec::new(), Some(track_reference(track))),
         Task::Waypoints(points) => {
             nodes.extend(points.iter().map(|p| node(p, NodeRole::Waypoint)));
             (vec![waypoint_tour(mission, &nodes, &wind)?], None)
         }
-        Task::Inspect(_) => return Err(PlanError::RoutingUnavailable),
+        Task::Inspect(points) => {
+            nodes.extend(super::tours::inspection_nodes(points));
+            let (tours, times) = super::tours::inspection_tours(mission, &nodes, &wind)?;
+            matrix_seconds = Some(times.seconds);
+            (tours, None)
+        }
     };
-    let travel_time_s = if nodes.len() > 1 {
-        matrix::travel_times(mission, &matrix::mission_nodes(mission), &wind, 0.0).seconds
-    } else {
-        vec![vec![Some(0.0)]]
+    let travel_time_s = match matrix_seconds {
+        Some(m) => m,
+        None if nodes.len() > 1 => {
+            matrix::travel_times(mission, &matrix::mission_nodes(mission), &wind, 0.0).seconds
+        }
+        None => vec![vec![Some(0.0)]],
     };
     let samples: Vec<(f64, f64, f64)> = reference
         .iter()
@@ -278,7 +315,7 @@ pub const MAX_REFINEMENTS: u32 = 2;
 /// trapezoidal error grows as h^2), the grid is doubled, warm-started from the coarser
 /// solution, at most [`MAX_REFINEMENTS`] times. Any other failure, or a miss on the finest
 /// grid, is the leg's error.
-fn optimal_leg(
+pub(crate) fn optimal_leg(
     problem: &LegProblem,
     mission: &Mission,
     guess: Option<&Trajectory>,

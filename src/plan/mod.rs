@@ -1,6 +1,7 @@
 //! Planning: minimum-time reference trajectories between configurations (thesis 3.3).
 //!
 //! - [`compile`]: the stage's entry point, [`compile()`]: a mission into its [`Plan`];
+//! - [`tours`]: inspection missions' tours (matrix, routing, refinement; thesis 3.3.4);
 //! - [`track`]: the reference of a `track` mission as a function of time (thesis 4.4.1);
 //! - [`trajectory`]: what every planner returns (time-stamped state and control samples of the
 //!   kinematic model, thesis 4.24) and the problem it is asked to solve ([`LegProblem`]), with
@@ -14,6 +15,7 @@ pub mod collocation;
 pub mod compile;
 pub mod geometric;
 pub mod matrix;
+pub mod tours;
 pub mod track;
 pub mod trajectory;
 

@@ -1,0 +1,338 @@
+//! Inspection missions (thesis 3.3.4): the travel-time matrix, the routing, and the tours'
+//! trajectories, made consistent.
+//!
+//! 1. The matrix: the fast generator between every ordered pair of nodes, in the forecast wind
+//!    of the mission's start (`plan::matrix`). A pair it cannot connect is a forbidden arc,
+//!    priced above the endurance so that no feasible tour uses it.
+//! 2. The routing (`route::solve`): every point once, tours from and to the base, each tour's
+//!    travel plus dwell within the endurance, total time minimal. The search is bounded by an
+//!    iteration budget from the seed, not by the clock, so the same mission and seed give the
+//!    same tours on any machine; `planner { routing_time }` caps the wall clock as a safety
+//!    net ([`ROUTING_ITERATIONS`]).
+//! 3. Timing: tour k starts when tour k-1 has landed plus the vehicle's turnaround (battery
+//!    swap); within a tour a leg starts when the previous one arrived plus its dwell. Each leg
+//!    is planned with the forecast wind of its start time.
+//! 4. Refinement: each leg of the chosen tours is planned by the mission's method (collocation
+//!    warm-started from the fast leg for `optimal`; a leg collocation cannot solve keeps its
+//!    fast trajectory and says so, `method: fast`). If a refined tour breaks the endurance (a
+//!    refined leg slower than its matrix estimate, e.g. in a later wind), the refined times
+//!    replace the matrix entries and the points are routed again; at most [`MAX_ROUNDS`]
+//!    rounds, then the plan fails with the tour that does not fit. A warm-started optimum is
+//!    never slower than its fast leg, so the usual outcome is one round.
+
+use super::compile::{optimal_leg, Leg, NodeRole, PlanError, PlanNode, Tour};
+use super::geometric;
+use super::matrix::{self, TravelTimes};
+use super::LegProblem;
+use crate::ir::{Mission, TrajectoryMethod};
+use crate::route;
+use crate::wind::WindField;
+
+/// Genetic iterations of the routing search (deterministic for a seed).
+pub const ROUTING_ITERATIONS: u64 = 5_000;
+
+/// Routing rounds of the refinement loop.
+pub const MAX_ROUNDS: usize = 3;
+
+/// The routed tours and the matrix they were routed on.
+pub fn inspection_tours(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    wind: &WindField,
+) -> Result<(Vec<Tour>, TravelTimes), PlanError> {
+    let times = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, 0.0);
+    isolated_points(nodes, &times)?;
+    let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
+    let endurance = mission.vehicle.endurance_s.unwrap_or(f64::INFINITY);
+    let mut round = 1;
+    loop {
+        let routes = route_points(mission, nodes, &travel)?;
+        let tours = fly_tours(mission, nodes, wind, &routes)?;
+        // The endurance holds up to rounding of sums of ~1e3 s terms.
+        let Some(over) = tours
+            .iter()
+            .find(|t| t.flight_time_s > endurance * (1.0 + 1e-9))
+        else {
+            return Ok((tours, times));
+        };
+        if round == MAX_ROUNDS {
+            return Err(PlanError::EnduranceBroken {
+                tour: over.nodes.iter().map(|&i| nodes[i].name.clone()).collect(),
+                flight_time_s: over.flight_time_s,
+                endurance_s: endurance,
+            });
+        }
+        // The refined legs' times replace the matrix's estimates.
+        for t in &tours {
+            for leg in &t.legs {
+                travel[leg.from][leg.to] = Some(leg.trajectory.duration_s());
+            }
+        }
+        round += 1;
+    }
+}
+
+/// A point no trajectory leaves (or reaches) cannot be in any tour: said with the
+/// generator's reason, before the router would report it by number.
+fn isolated_points(nodes: &[PlanNode], times: &TravelTimes) -> Result<(), PlanError> {
+    let n = nodes.len();
+    for (i, node) in nodes.iter().enumerate().skip(1) {
+        for (leave, direction) in [(true, "leaves"), (false, "reaches")] {
+            let arc = |j: usize| if leave { (i, j) } else { (j, i) };
+            let open = (0..n).filter(|&j| j != i).any(|j| {
+                let (a, b) = arc(j);
+                times.seconds[a][b].is_some()
+            });
+            if !open {
+                let reason = times
+                    .blocked
+                    .iter()
+                    .find(|(a, b, _)| (*a, *b) == arc(if i == 0 { 1 } else { 0 }))
+                    .or_else(|| times.blocked.iter().find(|(a, b, _)| *a == i || *b == i))
+                    .map(|(_, _, e)| e.clone());
+                return Err(PlanError::Isolated {
+                    point: node.name.clone(),
+                    direction,
+                    reason,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The router on the matrix: tours as lists of node indices (base excluded).
+fn route_points(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    travel: &[Vec<Option<f64>>],
+) -> Result<Vec<Vec<usize>>, PlanError> {
+    let endurance = mission.vehicle.endurance_s;
+    // Forbidden arcs: dearer than any feasible tour (twice the endurance, or, without one,
+    // twice the sum of every known entry), so the router never keeps one.
+    let known: f64 = travel.iter().flatten().flatten().sum();
+    let forbidden = 2.0 * endurance.unwrap_or(known).max(known.min(1e12)) + 1.0;
+    let matrix: Vec<Vec<f64>> = travel
+        .iter()
+        .map(|r| r.iter().map(|x| x.unwrap_or(forbidden)).collect())
+        .collect();
+    let service: Vec<f64> = nodes.iter().map(|n| n.dwell_s).collect();
+    let mut instance = route::Instance::new(matrix, service)?;
+    if let Some(limit) = endurance {
+        instance = instance.with_max_duration(limit)?;
+    }
+    let options = route::Options {
+        time_limit: Some(std::time::Duration::from_secs_f64(
+            mission.planner.routing_time_s.max(0.1),
+        )),
+        max_iterations: Some(ROUTING_ITERATIONS),
+        seed: mission.planner.seed,
+    };
+    let solution = route::solve(&instance, &options)?;
+    for r in &solution.routes {
+        let path: Vec<usize> = std::iter::once(0)
+            .chain(r.iter().copied())
+            .chain(std::iter::once(0))
+            .collect();
+        if let Some(w) = path.windows(2).find(|w| travel[w[0]][w[1]].is_none()) {
+            return Err(PlanError::Blocked {
+                from: nodes[w[0]].name.clone(),
+                to: nodes[w[1]].name.clone(),
+            });
+        }
+    }
+    Ok(solution.routes)
+}
+
+/// Plans every leg of the tours in time order (module doc, 3 and 4).
+fn fly_tours(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    wind: &WindField,
+    routes: &[Vec<usize>],
+) -> Result<Vec<Tour>, PlanError> {
+    let mut clock_s = 0.0;
+    let mut tours = Vec::with_capacity(routes.len());
+    for (k, r) in routes.iter().enumerate() {
+        if k > 0 {
+            clock_s += mission.vehicle.turnaround_s;
+        }
+        let start_s = clock_s;
+        let order: Vec<usize> = std::iter::once(0)
+            .chain(r.iter().copied())
+            .chain(std::iter::once(0))
+            .collect();
+        let mut legs = Vec::with_capacity(order.len() - 1);
+        for w in order.windows(2) {
+            let (from, to) = (w[0], w[1]);
+            let problem = LegProblem {
+                from: nodes[from].config,
+                to: nodes[to].config,
+                limits: &mission.limits,
+                wind,
+                start_s: clock_s,
+                obstacles: &mission.obstacles,
+            };
+            let leg = plan_leg(mission, &problem, from, to, nodes)?;
+            clock_s += leg.trajectory.duration_s() + nodes[to].dwell_s;
+            legs.push(leg);
+        }
+        tours.push(Tour {
+            nodes: order,
+            legs,
+            flight_time_s: clock_s - start_s,
+        });
+    }
+    Ok(tours)
+}
+
+/// One leg by the mission's method, the fast leg when collocation fails (module doc, 4).
+fn plan_leg(
+    mission: &Mission,
+    problem: &LegProblem,
+    from: usize,
+    to: usize,
+    nodes: &[PlanNode],
+) -> Result<Leg, PlanError> {
+    let fast = geometric::plan(problem).map_err(|e| PlanError::Leg {
+        from: nodes[from].name.clone(),
+        to: nodes[to].name.clone(),
+        source: super::compile::LegFailure::Fast(e),
+    })?;
+    let (method, trajectory) = match mission.planner.trajectory {
+        TrajectoryMethod::Fast => (TrajectoryMethod::Fast, fast),
+        TrajectoryMethod::Optimal => match optimal_leg(problem, mission, Some(&fast)) {
+            Ok(t) => (TrajectoryMethod::Optimal, t),
+            Err(_) => (TrajectoryMethod::Fast, fast),
+        },
+    };
+    Ok(Leg {
+        from,
+        to,
+        start_s: problem.start_s,
+        method,
+        trajectory,
+    })
+}
+
+/// The inspection points as plan nodes.
+pub fn inspection_nodes(points: &[crate::ir::Node]) -> impl Iterator<Item = PlanNode> + '_ {
+    points.iter().map(|p| PlanNode {
+        name: p.name.clone(),
+        role: NodeRole::Inspect,
+        config: p.config,
+        dwell_s: p.dwell_s,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::trajectory::{verify, Tolerance};
+
+    /// Five points around a pier in a steady wind, an endurance that needs two tours, the fast
+    /// planner (quick enough for debug builds).
+    const SMALL: &str = r#"
+mission "five points" {
+  vehicle "q" quadrotor {
+    mass 1.6 kg
+    inertia (0.02, 0.02, 0.04) kg*m^2
+    arm 0.25 m
+    thrust 0 N .. 30 N
+    endurance 150 s
+    turnaround 60 s
+  }
+  limits {
+    speed 0.2 m/s .. 4 m/s
+    path_angle -20 deg .. 20 deg
+    climb_rate -15 deg/s .. 15 deg/s
+    turn_rate -30 deg/s .. 30 deg/s
+    accel -1.25 m/s^2 .. 1.25 m/s^2
+  }
+  wind {
+    steady (0.5, 0.2, 0) m/s from 0 s
+  }
+  obstacles {
+    clearance 2 m
+    cylinder "pier" center (40, 0) m radius 2 m height 0 m .. 20 m
+  }
+  base "home" at (0, 0, 0) m heading 0 deg speed 0.5 m/s
+  inspect "a" at (30, -10, 5) m heading 0 deg speed 1 m/s dwell 20 s
+  inspect "b" at (50, -10, 5) m heading 90 deg speed 1 m/s dwell 20 s
+  inspect "c" at (50, 10, 5) m heading 180 deg speed 1 m/s dwell 20 s
+  inspect "d" at (30, 10, 8) m heading 270 deg speed 1 m/s dwell 20 s
+  inspect "e" at (40, 0, 25) m heading 0 deg path_angle 0 deg speed 1 m/s dwell 20 s
+  planner {
+    trajectory fast
+    seed 3
+  }
+}
+"#;
+
+    #[test]
+    fn tours_visit_every_point_once_within_the_endurance_with_valid_legs() {
+        let mission = crate::check_source(SMALL).mission.expect("checks");
+        let plan = crate::plan::compile(&mission).expect("plans");
+        let wind = WindField::new(&mission.wind);
+        assert!(plan.tours.len() >= 2, "150 s of endurance needs two tours");
+        let mut seen: Vec<usize> = plan
+            .tours
+            .iter()
+            .flat_map(|t| t.nodes[1..t.nodes.len() - 1].to_vec())
+            .collect();
+        seen.sort_unstable();
+        assert_eq!(seen, vec![1, 2, 3, 4, 5]);
+        let mut landed = 0.0;
+        for (k, t) in plan.tours.iter().enumerate() {
+            assert_eq!((t.nodes[0], t.nodes[t.nodes.len() - 1]), (0, 0));
+            // Rounding of sums of ~100 s terms.
+            assert!(t.flight_time_s <= 150.0 + 1e-6, "{}", t.flight_time_s);
+            let first = t.legs[0].start_s;
+            if k > 0 {
+                assert!(
+                    (first - (landed + 60.0)).abs() < 1e-9,
+                    "turnaround between tours"
+                );
+            }
+            let mut clock = first;
+            for leg in &t.legs {
+                assert!((leg.start_s - clock).abs() < 1e-9);
+                let problem = LegProblem {
+                    from: plan.nodes[leg.from].config,
+                    to: plan.nodes[leg.to].config,
+                    limits: &mission.limits,
+                    wind: &wind,
+                    start_s: leg.start_s,
+                    obstacles: &mission.obstacles,
+                };
+                verify(&leg.trajectory, &problem, &Tolerance::default())
+                    .unwrap_or_else(|v| panic!("leg {} -> {}: {v}", leg.from, leg.to));
+                clock += leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
+            }
+            assert!((clock - first - t.flight_time_s).abs() < 1e-9);
+            landed = clock;
+        }
+        // The same mission and seed: the same plan.
+        assert_eq!(crate::plan::compile(&mission).ok(), Some(plan));
+    }
+
+    #[test]
+    fn a_point_no_trajectory_leaves_is_named() {
+        // The normative example's P1-west: 1 m outside the clearance, facing the pier, with
+        // the 0.3 m/s forecast wind (1.4 x under the deck) pushing toward it.
+        let mission = crate::check_source(include_str!("../../missions/viaduct-pier.mission"))
+            .mission
+            .expect("checks");
+        match crate::plan::compile(&mission) {
+            Err(PlanError::Isolated {
+                point,
+                direction,
+                reason,
+            }) => {
+                assert_eq!((point.as_str(), direction), ("P1-west", "leaves"));
+                assert!(reason.is_some());
+            }
+            other => panic!("expected an isolated point, got {other:?}"),
+        }
+    }
+}
