@@ -226,3 +226,36 @@ fn invalid_instance_from_the_library_api() {
     let err = Instance::new(vec![vec![0.0, 1.0], vec![1.0]], vec![0.0, 0.0]).unwrap_err();
     insta::assert_snapshot!(route::error::render("api", None, &err, false));
 }
+
+#[test]
+fn truncated_and_corrupted_vrplib_never_panics() {
+    // Every prefix of two fixtures (cut at each line and mid-line), and each line replaced by
+    // junk, either reads or gives a diagnostic; what reads also solves or gives a named error.
+    for name in ["ten.vrp", "errors/no_feasible_solution.vrp"] {
+        let text = data(name);
+        let mut cuts: Vec<usize> = text.match_indices('\n').map(|(i, _)| i).collect();
+        cuts.extend(cuts.clone().iter().map(|i| i / 2 + 1));
+        for cut in cuts.into_iter().filter(|&c| text.is_char_boundary(c)) {
+            if let Ok(v) = vrplib::parse(&text[..cut], false) {
+                let _ = route::solve(&v.instance, &iterations(5, 1));
+            }
+        }
+        let lines: Vec<&str> = text.lines().collect();
+        for k in 0..lines.len() {
+            for junk in [
+                "",
+                "-1",
+                "1e999 2",
+                "NODE_COORD_SECTION",
+                "DIMENSION : 0",
+                ": :",
+            ] {
+                let mut copy = lines.clone();
+                copy[k] = junk;
+                if let Ok(v) = vrplib::parse(&copy.join("\n"), false) {
+                    let _ = route::solve(&v.instance, &iterations(5, 1));
+                }
+            }
+        }
+    }
+}
