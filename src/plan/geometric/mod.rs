@@ -11,6 +11,7 @@
 //! - [`vertical`]: the path angle along the path (3D);
 //! - [`wind`]: the virtual target moving against the wind;
 //! - [`obstacle`]: clearance check and detour;
+//! - [`reach`]: the fail-fast test of trapped departures and arrivals;
 //! - [`timeline`]: evaluating and sampling a leg.
 //!
 //! Entry points: [`plan`] (samples) and [`leg_time`] (duration only, allocation-free, for the
@@ -19,6 +20,7 @@
 pub mod close;
 pub mod obstacle;
 pub mod path;
+pub mod reach;
 pub mod straight;
 pub mod tangent;
 pub mod timeline;
@@ -137,6 +139,9 @@ pub struct Options {
     /// Largest time between samples (planar time), s; at least 1 ms is used.
     pub sample_step_s: f64,
     pub search: Search,
+    /// Run [`reach::trapped`] before searching detours (on by default; off only to compare
+    /// with the exhaustive search).
+    pub fail_fast: bool,
 }
 
 impl Default for Options {
@@ -144,6 +149,7 @@ impl Default for Options {
         Options {
             sample_step_s: 0.1,
             search: Search::default(),
+            fail_fast: true,
         }
     }
 }

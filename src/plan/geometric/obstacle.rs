@@ -10,6 +10,7 @@
 //! does, the leg is `PathBlocked` (the collocation planner handles obstacles optimally and is
 //! warm-started from this output).
 
+use super::reach::{self, End};
 use super::timeline::Leg;
 use super::{free_leg, sample_step_s, GeometricError, Options};
 use crate::ir::{Configuration, Shape};
@@ -33,7 +34,14 @@ impl Route {
     }
 }
 
-/// The index of the first obstacle whose clearance a sample (or grid point) of `leg` violates.
+/// The index of the first obstacle whose clearance a grid point of `leg` violates (the grid of
+/// the module documentation: four points per sampling step in each cell, every sample on it).
+///
+/// Not every grid point is evaluated: the distance to an obstacle is 1-Lipschitz in position,
+/// and the position moves at most `L = (V + |W|) / cos(gamma)` per second of planar time (`V`
+/// the cell's larger end speed, `gamma` the profile's steepest path angle), so a grid point
+/// with slack `d - need` certifies the next `slack / (L h)` points clear (`h` the grid step):
+/// the same answer as evaluating all of them, found by jumping ("sphere tracing" along the grid).
 pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Option<usize> {
     let obstacles = &problem.obstacles;
     if obstacles.items.is_empty() {
@@ -41,44 +49,65 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Op
     }
     // A margin far above the sampling's rounding, far below any clearance.
     let need = obstacles.clearance_m + 1e-7;
-    let check = |p: &Vector3<f64>| {
-        obstacles
-            .items
-            .iter()
-            .position(|o| o.shape.distance(p) < need)
+    // Least slack over the obstacles, or the first obstacle violated.
+    let check = |p: &Vector3<f64>| -> Result<f64, usize> {
+        let mut slack = f64::INFINITY;
+        for (i, o) in obstacles.items.iter().enumerate() {
+            let d = o.shape.distance(p) - need;
+            if d < 0.0 {
+                return Err(i);
+            }
+            slack = slack.min(d);
+        }
+        Ok(slack)
     };
     let step_s = sample_step_s(options, leg);
+    let gamma_max = leg
+        .profile
+        .gamma0_rad
+        .abs()
+        .max(leg.profile.plateau_rad.abs())
+        .max(leg.profile.gammaf_rad.abs());
+    let cos_gamma = gamma_max.cos();
+    let wind = leg.wind_mps.norm();
     let mut hit = None;
     let mut end = None;
     leg.for_each_cell(|cell| {
         let n = 4.0 * (cell.tau_s / step_s).ceil().clamp(1.0, 1e7);
         let h = cell.tau_s / n;
+        let v_end = cell.start[3] + cell.piece.accel_mps2 * cell.tau_s;
+        // The bound on the motion per second of planar time, with 1e-9 relative to spare for
+        // the rounding of the positions (~1e-12 m) against the certified distances.
+        let lipschitz = (cell.start[3].max(v_end) + wind) / cos_gamma * (1.0 + 1e-9) + 1e-12;
         let mut i = 0.0;
         while i < n {
             let tau = h * i;
             let t = cell.t0_s + leg.cell_time(cell, tau);
-            hit = check(&leg.sample(cell, tau, t, 0.0).position_m);
-            if hit.is_some() {
-                return false;
+            match check(&leg.sample(cell, tau, t, 0.0).position_m) {
+                Err(o) => {
+                    hit = Some(o);
+                    return false;
+                }
+                Ok(slack) => {
+                    // Points i + 1 ..= i + skip are at least `slack - skip h L >= 0` clear.
+                    let skip = if lipschitz.is_finite() && h > 0.0 {
+                        (slack / (lipschitz * h)).floor().min(1e7)
+                    } else {
+                        0.0
+                    };
+                    i += skip.max(0.0) + 1.0;
+                }
             }
-            i += 1.0;
         }
         end = Some((*cell, cell.t0_s + leg.cell_time(cell, cell.tau_s)));
         true
     });
     if hit.is_none() {
         if let Some((cell, t)) = end {
-            hit = check(&leg.sample(&cell, cell.tau_s, t, 0.0).position_m);
+            hit = check(&leg.sample(&cell, cell.tau_s, t, 0.0).position_m).err();
         }
     }
     hit
-}
-
-/// Why [`clear_leg`] has no leg.
-enum Blocked {
-    /// Every family violates the clearance; the fastest leg's first obstacle hit.
-    By(usize),
-    Error(GeometricError),
 }
 
 /// The fastest leg from `from` to `to` that keeps the clearance: the generator's leg, or if it
@@ -90,11 +119,21 @@ fn clear_leg(
     from: &Configuration,
     to: &Configuration,
     options: &Options,
-) -> Result<Leg, Blocked> {
-    let leg = free_leg(problem, from, to, options).map_err(Blocked::Error)?;
-    let Some(hit) = first_violation(problem, &leg, options) else {
-        return Ok(leg);
-    };
+) -> Option<Leg> {
+    let leg = free_leg(problem, from, to, options).ok()?;
+    match first_violation(problem, &leg, options) {
+        None => Some(leg),
+        Some(_) => single_family(problem, from, to, options),
+    }
+}
+
+/// The fastest clear leg among the single families (see [`clear_leg`]).
+fn single_family(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+) -> Option<Leg> {
     let mut best: Option<Leg> = None;
     for family in 0..super::tangent::FAMILIES {
         let mut one = *options;
@@ -111,51 +150,104 @@ fn clear_leg(
             best = Some(leg);
         }
     }
-    best.ok_or(Blocked::By(hit))
+    best
+}
+
+/// The fail-fast test ([`reach::trapped`]) of both ends of a leg: the obstacle that every
+/// trajectory from `from` or into `to` enters, if proven.
+fn trapped_ends(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+) -> Option<usize> {
+    let wind = super::wind::steady_wind(problem);
+    let step = if options.sample_step_s > 0.0 {
+        options.sample_step_s.max(1e-3)
+    } else {
+        Options::default().sample_step_s
+    };
+    let obstacles = &problem.obstacles;
+    reach::trapped(from, End::Departure, problem.limits, obstacles, &wind, step)
+        .or_else(|| reach::trapped(to, End::Arrival, problem.limits, obstacles, &wind, step))
 }
 
 /// The leg of `problem`, with a detour around the first obstacle hit if needed.
 pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, GeometricError> {
-    let hit = match clear_leg(problem, &problem.from, &problem.to, options) {
-        Ok(direct) => {
-            return Ok(Route {
-                legs: [direct; 2],
-                len: 1,
-            })
+    let (from, to) = (&problem.from, &problem.to);
+    let direct = free_leg(problem, from, to, options)?;
+    let Some(first_hit) = first_violation(problem, &direct, options) else {
+        return Ok(Route {
+            legs: [direct; 2],
+            len: 1,
+        });
+    };
+    let blocked = |i: usize| GeometricError::PathBlocked {
+        obstacle: problem.obstacles.items[i].name.clone(),
+    };
+    if options.fail_fast {
+        if let Some(i) = trapped_ends(problem, from, to, options) {
+            return Err(blocked(i));
         }
-        Err(Blocked::By(hit)) => hit,
-        Err(Blocked::Error(e)) => return Err(e),
-    };
-    let blocked = || GeometricError::PathBlocked {
-        obstacle: problem.obstacles.items[hit].name.clone(),
-    };
-    let mut best: Option<(f64, Route)> = None;
+    }
+    if let Some(leg) = single_family(problem, from, to, options) {
+        return Ok(Route {
+            legs: [leg; 2],
+            len: 1,
+        });
+    }
+    let hit = first_hit;
     let limits = problem.limits;
     let radius = limits.speed_mps.max / limits.turn_rate_radps.max.min(-limits.turn_rate_radps.min);
-    for waypoint in waypoints(problem, &problem.obstacles.items[hit].shape, radius) {
-        let (Ok(a), Ok(b)) = (
-            clear_leg(problem, &problem.from, &waypoint, options),
-            clear_leg(problem, &waypoint, &problem.to, options),
-        ) else {
+    // Any leg lasts at least its distance over the largest ground speed: candidates in order of
+    // that bound, and none once the bound exceeds the best pair found.
+    let ground = limits.speed_mps.max + super::wind::steady_wind(problem).norm();
+    let bound = |a: &Vector3<f64>, b: &Vector3<f64>| (b - a).norm() / ground;
+    let mut candidates: Vec<(f64, Configuration)> =
+        waypoints(problem, &problem.obstacles.items[hit].shape, radius)
+            .map(|w| {
+                let lb =
+                    bound(&from.position_m, &w.position_m) + bound(&w.position_m, &to.position_m);
+                (lb, w)
+            })
+            .filter(|(lb, _)| lb.is_finite())
+            .collect();
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut best: Option<(f64, Route)> = None;
+    for (lb, waypoint) in candidates {
+        if best.as_ref().is_some_and(|(t, _)| *t <= lb) {
+            break;
+        }
+        // A waypoint no leg can reach or leave without entering a clearance is no detour.
+        if options.fail_fast && trapped_ends(problem, &waypoint, &waypoint, options).is_some() {
+            continue;
+        }
+        let Some(a) = clear_leg(problem, from, &waypoint, options) else {
+            continue;
+        };
+        let rest = bound(&waypoint.position_m, &to.position_m);
+        if best
+            .as_ref()
+            .is_some_and(|(t, _)| *t <= a.duration_s() + rest)
+        {
+            continue;
+        }
+        let Some(b) = clear_leg(problem, &waypoint, to, options) else {
             continue;
         };
         let total = a.duration_s() + b.duration_s();
         if best.as_ref().is_some_and(|(t, _)| *t <= total) {
             continue;
         }
-        if first_violation(problem, &a, options).is_none()
-            && first_violation(problem, &b, options).is_none()
-        {
-            best = Some((
-                total,
-                Route {
-                    legs: [a, b],
-                    len: 2,
-                },
-            ));
-        }
+        best = Some((
+            total,
+            Route {
+                legs: [a, b],
+                len: 2,
+            },
+        ));
     }
-    best.map(|(_, r)| r).ok_or_else(blocked)
+    best.map(|(_, r)| r).ok_or_else(|| blocked(hit))
 }
 
 /// Candidate detour waypoints around `shape` (see the module documentation).
