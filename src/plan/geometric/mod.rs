@@ -206,18 +206,21 @@ pub fn leg_time_with(problem: &LegProblem, options: &Options) -> Result<f64, Geo
 }
 
 /// The leg between two configurations (ground frame) in the problem's limits and wind,
-/// ignoring obstacles.
+/// ignoring obstacles. With a finite `budget_s`, a windy leg that would last longer may be
+/// refused early ([`GeometricError::NoConstruction`]; see `wind::solve`): for searches that
+/// already have a leg that fast.
 pub(crate) fn free_leg(
     problem: &LegProblem,
     from: &Configuration,
     to: &Configuration,
     options: &Options,
+    budget_s: f64,
 ) -> Result<Leg, GeometricError> {
     let env = Envelope::from_limits(problem.limits)?;
     for (end, c) in [("start", from), ("target", to)] {
         check_configuration(problem.limits, end, c)?;
     }
-    wind::solve(problem, &env, from, to, options)
+    wind::solve(problem, &env, from, to, options, budget_s)
 }
 
 fn check_configuration(

@@ -114,16 +114,18 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Op
 /// violates it, the fastest clear one among every single family of Algorithm 3.1 (all turn
 /// pairs, spiral variants and windings; e.g. a tight circle at the start's speed rather than an
 /// accelerating spiral beside a pier).
+/// `budget_s`: a leg slower than that is of no use to the caller and may be refused.
 fn clear_leg(
     problem: &LegProblem,
     from: &Configuration,
     to: &Configuration,
     options: &Options,
+    budget_s: f64,
 ) -> Option<Leg> {
-    let leg = free_leg(problem, from, to, options).ok()?;
+    let leg = free_leg(problem, from, to, options, budget_s).ok()?;
     match first_violation(problem, &leg, options) {
         None => Some(leg),
-        Some(_) => single_family(problem, from, to, options),
+        Some(_) => single_family(problem, from, to, options, budget_s),
     }
 }
 
@@ -133,6 +135,7 @@ fn single_family(
     from: &Configuration,
     to: &Configuration,
     options: &Options,
+    budget_s: f64,
 ) -> Option<Leg> {
     let mut best: Option<Leg> = None;
     for family in 0..super::tangent::FAMILIES {
@@ -140,7 +143,11 @@ fn single_family(
         one.search.family = Some(family);
         one.search.all_turn_pairs = true;
         one.search.extra_windings = 1;
-        let Ok(leg) = free_leg(problem, from, to, &one) else {
+        // Only a leg faster than the best clear one so far is of use.
+        let budget = best
+            .as_ref()
+            .map_or(budget_s, |b| b.duration_s().min(budget_s));
+        let Ok(leg) = free_leg(problem, from, to, &one, budget) else {
             continue;
         };
         let faster = best
@@ -175,7 +182,7 @@ fn trapped_ends(
 /// The leg of `problem`, with a detour around the first obstacle hit if needed.
 pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, GeometricError> {
     let (from, to) = (&problem.from, &problem.to);
-    let direct = free_leg(problem, from, to, options)?;
+    let direct = free_leg(problem, from, to, options, f64::INFINITY)?;
     let Some(first_hit) = first_violation(problem, &direct, options) else {
         return Ok(Route {
             legs: [direct; 2],
@@ -190,7 +197,7 @@ pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, Geometric
             return Err(blocked(i));
         }
     }
-    if let Some(leg) = single_family(problem, from, to, options) {
+    if let Some(leg) = single_family(problem, from, to, options, f64::INFINITY) {
         return Ok(Route {
             legs: [leg; 2],
             len: 1,
@@ -222,17 +229,21 @@ pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, Geometric
         if options.fail_fast && trapped_ends(problem, &waypoint, &waypoint, options).is_some() {
             continue;
         }
-        let Some(a) = clear_leg(problem, from, &waypoint, options) else {
+        let rest = bound(&waypoint.position_m, &to.position_m);
+        let budget = best.as_ref().map_or(f64::INFINITY, |(t, _)| *t - rest);
+        let Some(a) = clear_leg(problem, from, &waypoint, options, budget) else {
             continue;
         };
-        let rest = bound(&waypoint.position_m, &to.position_m);
         if best
             .as_ref()
             .is_some_and(|(t, _)| *t <= a.duration_s() + rest)
         {
             continue;
         }
-        let Some(b) = clear_leg(problem, &waypoint, to, options) else {
+        let budget = best
+            .as_ref()
+            .map_or(f64::INFINITY, |(t, _)| *t - a.duration_s());
+        let Some(b) = clear_leg(problem, &waypoint, to, options, budget) else {
             continue;
         };
         let total = a.duration_s() + b.duration_s();

@@ -70,12 +70,28 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
     };
     let mut best: Option<(f64, Path2)> = None;
     let mut family = 0;
+    let windings = search.extra_windings.min(1) as usize + 1;
+    // Whether the families `family .. family + n` include the one searched for (if any): the
+    // spirals of a block are built only when they are searched.
+    let wanted = |family: usize, n: usize| {
+        search
+            .family
+            .is_none_or(|f| (family..family + n).contains(&f))
+    };
     for &(d1, d2) in &pairs[..n_pairs] {
         for r1 in RAMPS {
+            if !wanted(family, RAMPS.len() * windings) {
+                family += RAMPS.len() * windings;
+                continue;
+            }
             let si = Spiral::initial(env, q0, rate(d1), r1);
             // The initial spiral's grid points are shared by every final spiral.
             let grid = initial_grid(&si, q0[2], d1, search.grid);
             for r2 in RAMPS {
+                if !wanted(family, windings) {
+                    family += windings;
+                    continue;
+                }
                 let sf = Spiral::terminal(env, qf, rate(d2), r2);
                 for m in 0..=search.extra_windings.min(1) {
                     family += 1;

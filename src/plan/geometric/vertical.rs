@@ -171,18 +171,36 @@ pub fn design(
     if dz_m < plo.dz_at(total_m) - 1e-12 || dz_m > phi.dz_at(total_m) + 1e-12 {
         return None;
     }
-    // The altitude gained grows with the plateau (the profile rises pointwise): bisection, to
-    // 1e-15 rad of plateau (a few ulps; the altitude error is then ~1e-15 * total).
+    // The altitude gained grows with the plateau (the profile rises pointwise): Illinois
+    // regula falsi on the bracket [lo, hi] (piecewise smooth, kinks where the plateau passes
+    // gamma_0 or gamma_f), to an altitude error of 1e-12 m (far below the 1e-6 m boundary
+    // tolerance, far above the rounding of `dz_at`, ~1e-15 * total), or to a bracket of a few
+    // ulps, bisecting instead when a step leaves the bracket.
+    let f = |gc: f64| at(gc).map(|p| p.dz_at(total_m) - dz_m);
     let (mut a, mut b) = (lo, hi);
+    let (mut fa, mut fb) = (plo.dz_at(total_m) - dz_m, phi.dz_at(total_m) - dz_m);
     for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if m <= a || m >= b {
+        if fa.abs() < 1e-12 || fb.abs() < 1e-12 {
             break;
         }
-        match at(m) {
-            Some(p) if p.dz_at(total_m) < dz_m => a = m,
-            _ => b = m,
+        let c = b - fb * (b - a) / (fb - fa);
+        let c = if c.is_finite() && c > a.min(b) && c < a.max(b) {
+            c
+        } else {
+            0.5 * (a + b)
+        };
+        if c <= a.min(b) || c >= a.max(b) {
+            break;
         }
+        let Some(fc) = f(c) else {
+            break;
+        };
+        if fc * fb < 0.0 {
+            (a, fa) = (b, fb);
+        } else {
+            fa *= 0.5;
+        }
+        (b, fb) = (c, fc);
     }
     let pa = at(a)?;
     let pb = at(b)?;

@@ -33,6 +33,7 @@ pub fn solve(
     from: &Configuration,
     to: &Configuration,
     options: &Options,
+    budget_s: f64,
 ) -> Result<Leg, GeometricError> {
     let w = steady_wind(problem);
     let speed = w.norm();
@@ -58,6 +59,7 @@ pub fn solve(
             w,
             leg.duration_s(),
             min_circles,
+            budget_s,
         ) {
             Ok(mut leg) => {
                 leg.wind_mps = w;
@@ -81,7 +83,17 @@ pub fn solve(
             let Ok((calm, _)) = air_leg(problem, env, from, to, &to.position_m, &one, 0) else {
                 continue;
             };
-            if let Ok(mut leg) = arrival(problem, env, from, to, &one, w, calm.duration_s(), 0) {
+            if let Ok(mut leg) = arrival(
+                problem,
+                env,
+                from,
+                to,
+                &one,
+                w,
+                calm.duration_s(),
+                0,
+                budget_s,
+            ) {
                 leg.wind_mps = w;
                 if best
                     .as_ref()
@@ -98,7 +110,7 @@ pub fn solve(
     Err(last)
 }
 
-/// The root of `g(T) = duration(air leg to p_f - W T) - T`, bracketed from `g(0) > 0` by
+/// The root of `g(T) = duration(air leg to p_f - W T) - T` (none beyond `budget_s`), bracketed from `g(0) > 0` by
 /// doubling (g falls like `(|W| / V_max - 1) T` for large T) and refined by the Illinois method
 /// to a ground miss `|W| |g| < 1e-10 m`. The fixed-point iteration is not used: it diverges
 /// when |W| exceeds the airspeed flown, common at low speeds.
@@ -112,6 +124,7 @@ fn arrival(
     w: Vector3<f64>,
     calm_s: f64,
     min_circles: u32,
+    budget_s: f64,
 ) -> Result<Leg, GeometricError> {
     let speed = w.norm();
     let leg_at = |t: f64| {
@@ -127,6 +140,10 @@ fn arrival(
         .map(|(leg, _)| leg)
     };
     let g = |leg: &Leg, t: f64| leg.duration_s() - t;
+    // A search that already has a leg of `budget_s` stops as soon as the bracket is beyond it:
+    // the root found would be too (the same answer as without a budget, found sooner). The
+    // returned leg's duration is within the residual `1e-10 / |W|` of its root: 1e-9 s more.
+    let beyond = |lo: f64| lo > budget_s + 1e-10 / speed + 1e-9;
     let (mut a, mut leg_a) = (0.0, leg_at(0.0)?);
     let mut fa = g(&leg_a, a);
     let mut b = calm_s.max(1.0);
@@ -135,6 +152,9 @@ fn arrival(
     let mut doublings = 0;
     while fb > 0.0 {
         (a, fa, leg_a) = (b, fb, leg_b);
+        if beyond(a) {
+            return Err(GeometricError::NoConstruction);
+        }
         b *= 2.0;
         leg_b = leg_at(b)?;
         fb = g(&leg_b, b);
@@ -154,6 +174,9 @@ fn arrival(
         }
         if (b - a).abs() <= 1e-15 * b.abs() {
             break;
+        }
+        if beyond(a.min(b)) {
+            return Err(GeometricError::NoConstruction);
         }
         let c = b - fb * (b - a) / (fb - fa);
         let c = if c.is_finite() && c > a.min(b) && c < a.max(b) {
