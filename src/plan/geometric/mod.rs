@@ -217,10 +217,20 @@ pub(crate) fn free_leg(
     budget_s: f64,
 ) -> Result<Leg, GeometricError> {
     let env = Envelope::from_limits(problem.limits)?;
+    free_leg_checks(problem, from, to)?;
+    wind::solve(problem, &env, from, to, options, budget_s)
+}
+
+/// The configuration checks of [`free_leg`].
+pub(crate) fn free_leg_checks(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+) -> Result<(), GeometricError> {
     for (end, c) in [("start", from), ("target", to)] {
         check_configuration(problem.limits, end, c)?;
     }
-    wind::solve(problem, &env, from, to, options, budget_s)
+    Ok(())
 }
 
 fn check_configuration(

@@ -12,7 +12,7 @@
 
 use super::reach::{self, End};
 use super::timeline::Leg;
-use super::{free_leg, sample_step_s, GeometricError, Options};
+use super::{free_leg, free_leg_checks, sample_step_s, GeometricError, Options};
 use crate::ir::{Configuration, Shape};
 use crate::plan::LegProblem;
 use nalgebra::{Vector2, Vector3};
@@ -129,7 +129,9 @@ fn clear_leg(
     }
 }
 
-/// The fastest clear leg among the single families (see [`clear_leg`]).
+/// The fastest clear leg among the single families (see [`clear_leg`]). The families are
+/// tried in the order of their calm-air legs (computed first, and reused by the wind
+/// iteration), so that a fast clear one is found early and bounds the others' iterations.
 fn single_family(
     problem: &LegProblem,
     from: &Configuration,
@@ -137,22 +139,38 @@ fn single_family(
     options: &Options,
     budget_s: f64,
 ) -> Option<Leg> {
-    let mut best: Option<Leg> = None;
-    for family in 0..super::tangent::FAMILIES {
+    // `free_leg`'s checks, once for all the families.
+    let env = super::Envelope::from_limits(problem.limits).ok()?;
+    free_leg_checks(problem, from, to).ok()?;
+    let one = |family: usize| {
         let mut one = *options;
         one.search.family = Some(family);
         one.search.all_turn_pairs = true;
         one.search.extra_windings = 1;
+        one
+    };
+    let mut calm: Vec<(f64, usize, Leg)> = (0..super::tangent::FAMILIES)
+        .filter_map(|family| {
+            let (leg, _) =
+                super::air_leg(problem, &env, from, to, &to.position_m, &one(family), 0).ok()?;
+            Some((leg.duration_s(), family, leg))
+        })
+        .collect();
+    calm.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut best: Option<Leg> = None;
+    for (_, family, calm_leg) in calm {
         // Only a leg faster than the best clear one so far is of use.
         let budget = best
             .as_ref()
             .map_or(budget_s, |b| b.duration_s().min(budget_s));
-        let Ok(leg) = free_leg(problem, from, to, &one, budget) else {
+        let Ok(leg) =
+            super::wind::solve_from(problem, &env, from, to, &one(family), calm_leg, budget)
+        else {
             continue;
         };
-        let faster = best
-            .as_ref()
-            .is_none_or(|b| leg.duration_s() < b.duration_s());
+        let faster = best.as_ref().map_or(leg.duration_s() < budget_s, |b| {
+            leg.duration_s() < b.duration_s()
+        });
         if faster && first_violation(problem, &leg, options).is_none() {
             best = Some(leg);
         }

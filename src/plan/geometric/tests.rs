@@ -555,3 +555,114 @@ fn zz_bridge_profile() {
     }
     eprintln!("total {:.2} s", t_all.elapsed().as_secs_f64());
 }
+
+/// The bridge example's nodes (base first), limits, wind and obstacles.
+fn bridge() -> crate::ir::Mission {
+    let source = include_str!("../../../missions/bridge-inspection.mission");
+    crate::check_source(source).mission.unwrap()
+}
+
+#[test]
+fn bridge_pairs_are_verified_and_the_blocked_ones_counted() {
+    // missions/bridge-inspection.mission: all 272 ordered pairs of its 17 nodes, as the travel
+    // time matrix asks them. Every trajectory passes the checker and lasts what `leg_time`
+    // says; the blocked pairs are the departures that face a structure a metre or two outside
+    // its clearance with the 2 m/s wind pushing toward it (pier south faces, south fascia).
+    let mission = bridge();
+    let nodes = crate::plan::matrix::mission_nodes(&mission);
+    let wind = WindField::new(&mission.wind);
+    let mut blocked = Vec::new();
+    for (i, a) in nodes.iter().enumerate() {
+        for (j, b) in nodes.iter().enumerate() {
+            if i == j {
+                continue;
+            }
+            let p = problem(
+                a.config,
+                b.config,
+                &mission.limits,
+                &wind,
+                &mission.obstacles,
+            );
+            match plan(&p) {
+                Ok(traj) => {
+                    if let Err(v) = verify(&traj, &p, &Tolerance::default()) {
+                        panic!("{} -> {}: {v}", a.name, b.name);
+                    }
+                    let t = leg_time(&p).unwrap();
+                    // The same leg: the last sample's time is the sum leg_time computes.
+                    assert!(
+                        (t - traj.duration_s()).abs() < 1e-9,
+                        "{} -> {}",
+                        a.name,
+                        b.name
+                    );
+                }
+                Err(GeometricError::PathBlocked { .. }) => blocked.push((i, j)),
+                Err(e) => panic!("{} -> {}: {e}", a.name, b.name),
+            }
+        }
+    }
+    eprintln!("bridge: {} of 272 pairs blocked", blocked.len());
+    let trapped = ["P1 south", "P2 south", "P3 south", "south fascia"];
+    for &(i, j) in &blocked {
+        let name = &nodes[i].name;
+        assert!(
+            trapped.contains(&name.as_str()),
+            "{name} -> {}",
+            nodes[j].name
+        );
+    }
+    assert_eq!(blocked.len(), 64);
+}
+
+#[test]
+fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
+    // Every bridge pair the fail-fast test (`reach`) blocks is blocked by the exhaustive search
+    // too (every family, every detour waypoint); and the viaduct's. The exhaustive search takes
+    // about 0.25 s per blocked pair in release: in debug builds only the first blocked pair of
+    // each start node is searched (the test proves departures and arrivals one node at a time),
+    // all of them with `cargo test --release`.
+    let all = !cfg!(debug_assertions);
+    let exhaustive = Options {
+        fail_fast: false,
+        ..Options::default()
+    };
+    let viaduct = crate::check_source(include_str!("../../../missions/viaduct-pier.mission"))
+        .mission
+        .unwrap();
+    let mut checked = 0;
+    for mission in [bridge(), viaduct] {
+        let nodes = crate::plan::matrix::mission_nodes(&mission);
+        let wind = WindField::new(&mission.wind);
+        for (i, a) in nodes.iter().enumerate() {
+            let mut searched = false;
+            for (j, b) in nodes.iter().enumerate() {
+                if i == j || (searched && !all) {
+                    continue;
+                }
+                let p = problem(
+                    a.config,
+                    b.config,
+                    &mission.limits,
+                    &wind,
+                    &mission.obstacles,
+                );
+                let fast = leg_time(&p);
+                let Err(GeometricError::PathBlocked { .. }) = fast else {
+                    continue;
+                };
+                let slow = leg_time_with(&p, &exhaustive);
+                assert!(
+                    matches!(slow, Err(GeometricError::PathBlocked { .. })),
+                    "{} -> {}: {slow:?}",
+                    a.name,
+                    b.name
+                );
+                checked += 1;
+                searched = true;
+            }
+        }
+    }
+    eprintln!("{checked} blocked pairs confirmed by the exhaustive search");
+}

@@ -41,6 +41,25 @@ pub fn solve(
         return Err(GeometricError::WindTooStrong { wind_mps: speed });
     }
     let (leg, _) = air_leg(problem, env, from, to, &to.position_m, options, 0)?;
+    solve_from(problem, env, from, to, options, leg, budget_s)
+}
+
+/// [`solve`] given the calm-air leg `leg` (the air leg to the real target, from `air_leg`
+/// with the same options).
+pub(crate) fn solve_from(
+    problem: &LegProblem,
+    env: &Envelope,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+    leg: Leg,
+    budget_s: f64,
+) -> Result<Leg, GeometricError> {
+    let w = steady_wind(problem);
+    let speed = w.norm();
+    if !speed.is_finite() || speed >= env.speed_max_mps {
+        return Err(GeometricError::WindTooStrong { wind_mps: speed });
+    }
     if speed == 0.0 {
         return Ok(leg);
     }
@@ -58,6 +77,7 @@ pub fn solve(
             options,
             w,
             leg.duration_s(),
+            (min_circles == 0).then_some(&leg),
             min_circles,
             budget_s,
         ) {
@@ -91,6 +111,7 @@ pub fn solve(
                 &one,
                 w,
                 calm.duration_s(),
+                Some(&calm),
                 0,
                 budget_s,
             ) {
@@ -123,6 +144,7 @@ fn arrival(
     options: &Options,
     w: Vector3<f64>,
     calm_s: f64,
+    leg_0: Option<&Leg>,
     min_circles: u32,
     budget_s: f64,
 ) -> Result<Leg, GeometricError> {
@@ -144,7 +166,12 @@ fn arrival(
     // the root found would be too (the same answer as without a budget, found sooner). The
     // returned leg's duration is within the residual `1e-10 / |W|` of its root: 1e-9 s more.
     let beyond = |lo: f64| lo > budget_s + 1e-10 / speed + 1e-9;
-    let (mut a, mut leg_a) = (0.0, leg_at(0.0)?);
+    // g(0): the calm-air leg, when the caller has it (with no extra circles).
+    let leg_0 = match leg_0 {
+        Some(leg) => *leg,
+        None => leg_at(0.0)?,
+    };
+    let (mut a, mut leg_a) = (0.0, leg_0);
     let mut fa = g(&leg_a, a);
     let mut b = calm_s.max(1.0);
     let mut leg_b = leg_at(b)?;
