@@ -3,6 +3,10 @@
 //! +-0.12 m/s^2; start at the origin, target in [-10, 10]^2 m, speeds in [0.05, 1] m/s, headings
 //! uniform), calm air, no obstacles. Target: at least 100,000 legs/s on one core for
 //! `leg_time` (the travel-time matrix).
+//!
+//! Also the travel-time matrix of `missions/bridge-inspection.mission` as the routing asks it:
+//! `leg_time` on all 272 ordered pairs of its 17 nodes (3D, 2 m/s wind, six obstacles, 64
+//! pairs blocked), one after the other on one core (the matrix itself runs them on rayon).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use missionc::ir::{Configuration, Interval, Limits, Obstacles};
@@ -112,5 +116,47 @@ fn bench_legs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_legs);
+fn bench_bridge_matrix(c: &mut Criterion) {
+    let source = include_str!("../missions/bridge-inspection.mission");
+    let Some(mission) = missionc::check_source(source).mission else {
+        panic!("the bridge example must check");
+    };
+    let nodes = missionc::plan::matrix::mission_nodes(&mission);
+    let wind = WindField::new(&mission.wind);
+    let pairs: Vec<(Configuration, Configuration)> = nodes
+        .iter()
+        .enumerate()
+        .flat_map(|(i, a)| {
+            nodes
+                .iter()
+                .enumerate()
+                .filter(move |(j, _)| *j != i)
+                .map(move |(_, b)| (a.config, b.config))
+        })
+        .collect();
+    let options = Options::default();
+    let mut group = c.benchmark_group("geometric");
+    group.throughput(Throughput::Elements(pairs.len() as u64));
+    group.bench_function(
+        "leg_time, bridge-inspection matrix (272 pairs, one core)",
+        |b| {
+            b.iter(|| {
+                for (from, to) in &pairs {
+                    let problem = LegProblem {
+                        from: *from,
+                        to: *to,
+                        limits: &mission.limits,
+                        wind: &wind,
+                        start_s: 0.0,
+                        obstacles: &mission.obstacles,
+                    };
+                    let _ = black_box(leg_time_with(black_box(&problem), &options));
+                }
+            })
+        },
+    );
+    group.finish();
+}
+
+criterion_group!(benches, bench_legs, bench_bridge_matrix);
 criterion_main!(benches);

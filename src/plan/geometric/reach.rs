@@ -113,7 +113,7 @@ pub fn trapped(
     .iter()
     .all(|v| v.is_finite());
     let w_abs = w_hi.max(-w_lo);
-    if !finite || !(v_min > 0.0 && v_max >= v_min && w_abs > 0.0 && step_s > 0.0) {
+    if !(finite && v_min > 0.0 && v_max >= v_min && w_abs > 0.0 && step_s > 0.0) {
         return None;
     }
     // Reversed time: the motion direction is the heading + pi, the wind reversed, and the rates

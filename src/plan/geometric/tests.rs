@@ -522,40 +522,6 @@ fn viaduct_pier_legs_fly_around_the_pier_under_the_deck() {
     }
 }
 
-#[test]
-#[ignore]
-fn zz_bridge_profile() {
-    let source = include_str!("../../../missions/bridge-inspection.mission");
-    let mission = crate::check_source(source).mission.unwrap();
-    let nodes = crate::plan::matrix::mission_nodes(&mission);
-    let wind = WindField::new(&mission.wind);
-    let t_all = std::time::Instant::now();
-    for (i, a) in nodes.iter().enumerate() {
-        for (j, b) in nodes.iter().enumerate() {
-            if i == j {
-                continue;
-            }
-            let p = problem(
-                a.config,
-                b.config,
-                &mission.limits,
-                &wind,
-                &mission.obstacles,
-            );
-            let t0 = std::time::Instant::now();
-            let r = leg_time(&p);
-            let ms = t0.elapsed().as_secs_f64() * 1e3;
-            eprintln!(
-                "{i:2} {j:2} {:>14} -> {:>14} {ms:9.2} ms {:?}",
-                a.name,
-                b.name,
-                r.map_err(|e| e.to_string())
-            );
-        }
-    }
-    eprintln!("total {:.2} s", t_all.elapsed().as_secs_f64());
-}
-
 /// The bridge example's nodes (base first), limits, wind and obstacles.
 fn bridge() -> crate::ir::Mission {
     let source = include_str!("../../../missions/bridge-inspection.mission");
