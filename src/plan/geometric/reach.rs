@@ -20,7 +20,8 @@
 //! inside one obstacle's clearance region (convex: a convex solid inflated by a ball), so does
 //! the crossing point. Arrivals are the same argument in reversed time (heading + pi, reversed
 //! wind, accelerations and rates negated). 32 directions and 48 steps over half a turn at the
-//! largest turn rate; tens of microseconds, run only when the direct leg hits an obstacle.
+//! largest turn rate; run only when the direct leg hits an obstacle (about 3 % of the bridge
+//! matrix's time).
 //!
 //! Depth margin: the generator checks clearance on a grid (a quarter of the sampling step in
 //! planar time, so at most `step / 8` from any instant), and the ground position moves at most
