@@ -43,12 +43,13 @@ pub const MIN_WIND_BOUND_MPS: f64 = 1.0;
 /// whose strength the mission declares: `w_max` is the strongest gust's peak times the largest
 /// Venturi factor, and at least [`MIN_WIND_BOUND_MPS`].
 pub fn wind_bound_mps(mission: &Mission) -> f64 {
-    let gust = mission
-        .wind
-        .gusts
-        .iter()
-        .map(|g| g.peak_mps.norm())
-        .fold(0.0, f64::max);
+    gust_bound(mission, |g| g.peak_mps.norm())
+}
+
+/// The largest of `size` over the declared gusts, times the largest Venturi factor, at least
+/// [`MIN_WIND_BOUND_MPS`].
+fn gust_bound(mission: &Mission, size: impl Fn(&crate::ir::Gust) -> f64) -> f64 {
+    let gust = mission.wind.gusts.iter().map(size).fold(0.0, f64::max);
     let venturi = mission
         .wind
         .venturi
@@ -100,22 +101,10 @@ pub fn kinematic_law(
 /// peak rate `pi |g| / d`, stacked; the largest, times the largest Venturi factor, at least
 /// [`MIN_WIND_BOUND_MPS`].
 pub fn airship_wind_bound(mission: &Mission) -> f64 {
-    let gust = mission
-        .wind
-        .gusts
-        .iter()
-        .map(|g| {
-            let peak = g.peak_mps.norm();
-            peak.hypot(std::f64::consts::PI * peak / g.duration_s)
-        })
-        .fold(0.0, f64::max);
-    let venturi = mission
-        .wind
-        .venturi
-        .iter()
-        .map(|v| v.factor)
-        .fold(1.0, f64::max);
-    (gust * venturi).max(MIN_WIND_BOUND_MPS)
+    gust_bound(mission, |g| {
+        let peak = g.peak_mps.norm();
+        peak.hypot(std::f64::consts::PI * peak / g.duration_s)
+    })
 }
 
 /// The airship RCLF law of `mission` (thesis 4.49-4.54) at one operating point: the mission's

@@ -424,9 +424,38 @@ fn r_matrix(r_scale: f64, umax: &[f64; 3]) -> DMatrix<f64> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::plan::trajectory::{verify, Tolerance};
+
+    /// Checks a tour's legs: each starts when the previous arrived plus its dwell, and passes
+    /// `verify` on its own leg problem. Returns the arrival time after the last dwell.
+    pub(crate) fn check_tour_legs(
+        mission: &Mission,
+        plan: &Plan,
+        tour: &Tour,
+        start_s: f64,
+    ) -> f64 {
+        let wind = WindField::new(&mission.wind);
+        let mut clock = start_s;
+        for leg in &tour.legs {
+            // Sums of ~100 s terms: rounding ~1e-13.
+            assert!((leg.start_s - clock).abs() < 1e-9);
+            let problem = LegProblem {
+                from: plan.nodes[leg.from].config,
+                to: plan.nodes[leg.to].config,
+                limits: &mission.limits,
+                wind: &wind,
+                start_s: leg.start_s,
+                obstacles: &mission.obstacles,
+            };
+            verify(&leg.trajectory, &problem, &Tolerance::default()).unwrap_or_else(|v| {
+                panic!("{}: leg {} -> {}: {v}", mission.name, leg.from, leg.to)
+            });
+            clock += leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
+        }
+        clock
+    }
 
     fn compiled(source: &str) -> (Mission, Plan) {
         let mission = crate::check_source(source).mission.expect("checks");
@@ -442,25 +471,10 @@ mod tests {
             include_str!("../../missions/airship.mission"),
         ] {
             let (mission, plan) = compiled(source);
-            let wind = WindField::new(&mission.wind);
             assert_eq!(plan.tours.len(), 1);
             let tour = &plan.tours[0];
             assert_eq!(tour.nodes, (0..plan.nodes.len()).collect::<Vec<_>>());
-            let mut clock = 0.0;
-            for leg in &tour.legs {
-                assert!((leg.start_s - clock).abs() < 1e-9);
-                let problem = LegProblem {
-                    from: plan.nodes[leg.from].config,
-                    to: plan.nodes[leg.to].config,
-                    limits: &mission.limits,
-                    wind: &wind,
-                    start_s: leg.start_s,
-                    obstacles: &mission.obstacles,
-                };
-                verify(&leg.trajectory, &problem, &Tolerance::default())
-                    .unwrap_or_else(|v| panic!("{}: {v}", mission.name));
-                clock += leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
-            }
+            let clock = check_tour_legs(&mission, &plan, tour, 0.0);
             assert!((tour.flight_time_s - clock).abs() < 1e-9);
             let n = plan.nodes.len();
             assert!(

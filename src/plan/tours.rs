@@ -228,7 +228,7 @@ pub fn inspection_nodes(points: &[crate::ir::Node]) -> impl Iterator<Item = Plan
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::trajectory::{verify, Tolerance};
+    use crate::plan::compile::tests::check_tour_legs;
 
     /// Five points around a pier in a steady wind, an endurance that needs two tours, the fast
     /// planner (quick enough for debug builds).
@@ -273,7 +273,6 @@ mission "five points" {
     fn tours_visit_every_point_once_within_the_endurance_with_valid_legs() {
         let mission = crate::check_source(SMALL).mission.expect("checks");
         let plan = crate::plan::compile(&mission).expect("plans");
-        let wind = WindField::new(&mission.wind);
         assert!(plan.tours.len() >= 2, "150 s of endurance needs two tours");
         let mut seen: Vec<usize> = plan
             .tours
@@ -294,21 +293,7 @@ mission "five points" {
                     "turnaround between tours"
                 );
             }
-            let mut clock = first;
-            for leg in &t.legs {
-                assert!((leg.start_s - clock).abs() < 1e-9);
-                let problem = LegProblem {
-                    from: plan.nodes[leg.from].config,
-                    to: plan.nodes[leg.to].config,
-                    limits: &mission.limits,
-                    wind: &wind,
-                    start_s: leg.start_s,
-                    obstacles: &mission.obstacles,
-                };
-                verify(&leg.trajectory, &problem, &Tolerance::default())
-                    .unwrap_or_else(|v| panic!("leg {} -> {}: {v}", leg.from, leg.to));
-                clock += leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
-            }
+            let clock = check_tour_legs(&mission, &plan, t, first);
             assert!((clock - first - t.flight_time_s).abs() < 1e-9);
             landed = clock;
         }

@@ -532,8 +532,8 @@ fn bridge() -> crate::ir::Mission {
 fn bridge_pairs_are_verified_and_the_blocked_ones_counted() {
     // missions/bridge-inspection.mission: all 272 ordered pairs of its 17 nodes, as the travel
     // time matrix asks them. Every trajectory passes the checker and lasts what `leg_time`
-    // says; the blocked pairs are the departures that face a structure a metre or two outside
-    // its clearance with the 2 m/s wind pushing toward it (pier south faces, south fascia).
+    // says; the example's configurations are chosen flyable in its wind, so none is blocked
+    // (the trapped variant is in the fail-fast test below).
     let mission = bridge();
     let nodes = crate::plan::matrix::mission_nodes(&mission);
     let wind = WindField::new(&mission.wind);
@@ -569,17 +569,32 @@ fn bridge_pairs_are_verified_and_the_blocked_ones_counted() {
             }
         }
     }
-    eprintln!("bridge: {} of 272 pairs blocked", blocked.len());
-    let trapped = ["P1 south", "P2 south", "P3 south", "south fascia"];
-    for &(i, j) in &blocked {
-        let name = &nodes[i].name;
-        assert!(
-            trapped.contains(&name.as_str()),
-            "{name} -> {}",
-            nodes[j].name
-        );
+    let names: Vec<_> = blocked
+        .iter()
+        .map(|&(i, j)| (nodes[i].name.clone(), nodes[j].name.clone()))
+        .collect();
+    assert!(names.is_empty(), "blocked: {names:?}");
+}
+
+/// The bridge with its pier south faces and south fascia faced from a metre or two outside
+/// the clearance, the 2 m/s wind pushing toward them: departures no trajectory can make.
+fn trapped_bridge() -> crate::ir::Mission {
+    let mut m = bridge();
+    if let crate::ir::Task::Inspect(points) = &mut m.task {
+        for p in points.iter_mut() {
+            let c = &mut p.config;
+            if p.name.ends_with("south") {
+                c.position_m.y = -6.0;
+                c.heading_rad = std::f64::consts::FRAC_PI_2;
+                c.speed_mps = 0.5;
+            } else if p.name == "south fascia" {
+                c.position_m.y = -12.0;
+                c.heading_rad = std::f64::consts::FRAC_PI_2;
+                c.speed_mps = 0.5;
+            }
+        }
     }
-    assert_eq!(blocked.len(), 64);
+    m
 }
 
 #[test]
@@ -598,7 +613,7 @@ fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
         .mission
         .unwrap();
     let mut checked = 0;
-    for mission in [bridge(), viaduct] {
+    for mission in [trapped_bridge(), viaduct] {
         let nodes = crate::plan::matrix::mission_nodes(&mission);
         let wind = WindField::new(&mission.wind);
         for (i, a) in nodes.iter().enumerate() {
@@ -631,4 +646,6 @@ fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
         }
     }
     eprintln!("{checked} blocked pairs confirmed by the exhaustive search");
+    // The trapped bridge's four faces and the viaduct's P1-west give at least one each.
+    assert!(checked >= 5, "{checked}");
 }
