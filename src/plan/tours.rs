@@ -108,10 +108,10 @@ fn route_points(
     travel: &[Vec<Option<f64>>],
 ) -> Result<Vec<Vec<usize>>, PlanError> {
     let endurance = mission.vehicle.endurance_s;
-    // Forbidden arcs: dearer than any feasible tour (twice the endurance, or, without one,
-    // twice the sum of every known entry), so the router never keeps one.
+    // Forbidden arcs: dearer than the endurance and than any tour of known arcs (whose travel
+    // is at most the sum of every known entry), so the router never keeps one.
     let known: f64 = travel.iter().flatten().flatten().sum();
-    let forbidden = 2.0 * endurance.unwrap_or(known).max(known.min(1e12)) + 1.0;
+    let forbidden = 2.0 * endurance.unwrap_or(0.0).max(known) + 1.0;
     let matrix: Vec<Vec<f64>> = travel
         .iter()
         .map(|r| r.iter().map(|x| x.unwrap_or(forbidden)).collect())
