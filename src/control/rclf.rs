@@ -333,6 +333,33 @@ pub(crate) fn heading_frame<const N: usize>(
     }
 }
 
+/// `R = R_scale diag(1 / u_max^2)` (thesis 4.32 / 4.62), `u_max` one entry per control.
+pub fn r_weights(r_scale: f64, u_max: &[f64]) -> nalgebra::DMatrix<f64> {
+    nalgebra::DMatrix::from_fn(u_max.len(), u_max.len(), |i, j| {
+        if i == j {
+            r_scale / (u_max[i] * u_max[i])
+        } else {
+            0.0
+        }
+    })
+}
+
+/// The state rows and control columns the kinematic law is solved on: all of them, or for a
+/// planar mission x, y, chi, V and chi', V' (thesis B.1).
+pub fn kinematic_indices(planar: bool) -> (&'static [usize], &'static [usize]) {
+    if planar {
+        (&[0, 1, 4, 5], &[1, 2])
+    } else {
+        (&[0, 1, 2, 3, 4, 5], &[0, 1, 2])
+    }
+}
+
+/// `u_max` of the kinematic controls `controls` (indices into gamma', chi', V').
+pub fn kinematic_u_max(limits: &RateLimits, controls: &[usize]) -> Vec<f64> {
+    let all = u_max(limits);
+    controls.iter().map(|&k| all[k]).collect()
+}
+
 /// Largest magnitude of each control bound, `u_max` of thesis (4.32).
 fn u_max(limits: &RateLimits) -> [f64; 3] {
     let m = |(lo, hi): (f64, f64)| lo.abs().max(hi.abs());
@@ -391,12 +418,7 @@ pub fn kinematic_schedule(
             return Err(SynthesisError::ZeroControlLimit { which });
         }
     }
-    let kept: &[usize] = if planar {
-        &[0, 1, 4, 5]
-    } else {
-        &[0, 1, 2, 3, 4, 5]
-    };
-    let controls: &[usize] = if planar { &[1, 2] } else { &[0, 1, 2] };
+    let (kept, controls) = kinematic_indices(planar);
     let model = Kinematic { limits: *limits };
     let q = DMatrix::from_fn(kept.len(), kept.len(), |i, j| {
         if i == j {
@@ -405,13 +427,7 @@ pub fn kinematic_schedule(
             0.0
         }
     });
-    let r = DMatrix::from_fn(controls.len(), controls.len(), |i, j| {
-        if i == j {
-            r_scale / (umax[controls[i]] * umax[controls[i]])
-        } else {
-            0.0
-        }
-    });
+    let r = r_weights(r_scale, &kinematic_u_max(limits, controls));
     let mut out = Vec::with_capacity(points.len());
     for (index, &(gamma, chi, v)) in points.iter().enumerate() {
         let x = SVector::<f64, 6>::new(0.0, 0.0, 0.0, gamma, chi, v);

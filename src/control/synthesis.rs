@@ -4,7 +4,7 @@
 
 use super::airship::AirshipRclf;
 use super::rclf::{
-    choose_operating_points, kinematic_schedule, Envelope, ErrorFrame, KinematicRclf,
+    choose_operating_points, kinematic_schedule, r_weights, Envelope, ErrorFrame, KinematicRclf,
     ScheduleMetric, SynthesisError,
 };
 use super::riccati::solve_care;
@@ -107,6 +107,17 @@ pub fn airship_wind_bound(mission: &Mission) -> f64 {
     })
 }
 
+/// `u_max` of the airship's virtual controls (T', sigma', alpha'): the largest magnitude of
+/// each actuator rate limit (thesis 4.62).
+pub fn airship_u_max(ir: &crate::ir::Airship) -> [f64; 3] {
+    let m = |i: crate::ir::Interval| i.min.abs().max(i.max.abs());
+    [
+        m(ir.thrust_rate_n_per_s),
+        m(ir.bank_rate_radps),
+        m(ir.attack_rate_radps),
+    ]
+}
+
 /// The airship RCLF law of `mission` (thesis 4.49-4.54) at one operating point: the mission's
 /// first `operating_point`, or `fallback` (gamma, chi, V) when it gives none. The model is the
 /// mission's airship statically heavy by its zero-incidence lift at the operating speed
@@ -138,25 +149,14 @@ pub fn airship_law(
     let calm = WindSample::calm();
     let x = model.trim_state(&Vector3::zeros(), gamma, chi, v, &calm)?;
     let (a, b) = model.jacobians(&x, &SVector::zeros(), &calm);
-    let m = |i: crate::ir::Interval| i.min.abs().max(i.max.abs());
-    let umax = [
-        m(ir.thrust_rate_n_per_s),
-        m(ir.bank_rate_radps),
-        m(ir.attack_rate_radps),
-    ];
+    let umax = airship_u_max(ir);
     for (value, which) in umax.iter().zip(["thrust_rate", "bank_rate", "attack_rate"]) {
         if *value <= 0.0 {
             return Err(SynthesisError::ZeroControlLimit { which });
         }
     }
     let q = DMatrix::from_diagonal(&DVector::from_column_slice(&control.q_diag));
-    let r = DMatrix::from_fn(3, 3, |i, j| {
-        if i == j {
-            control.r_scale / (umax[i] * umax[i])
-        } else {
-            0.0
-        }
-    });
+    let r = r_weights(control.r_scale, &umax);
     let sol = solve_care(
         &DMatrix::from_column_slice(9, 9, a.as_slice()),
         &DMatrix::from_column_slice(9, 3, b.as_slice()),

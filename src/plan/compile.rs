@@ -18,7 +18,7 @@ use super::geometric::{self, GeometricError};
 use super::matrix;
 use super::track::TrackReference;
 use super::{LegProblem, Sample, Trajectory};
-use crate::control::rclf::SynthesisError;
+use crate::control::rclf::{kinematic_indices, kinematic_u_max, r_weights, SynthesisError};
 use crate::control::synthesis;
 use crate::ir::{self, Configuration, Mission, Task, TrajectoryMethod, VehicleKind};
 use crate::wind::WindField;
@@ -265,9 +265,43 @@ fn waypoint_tour(
     nodes: &[PlanNode],
     wind: &WindField,
 ) -> Result<Tour, PlanError> {
-    let mut legs = Vec::with_capacity(nodes.len().saturating_sub(1));
-    let mut clock_s = 0.0;
-    for (from, to) in (0..nodes.len()).zip(1..nodes.len()) {
+    let order: Vec<usize> = (0..nodes.len()).collect();
+    fly_tour(
+        mission,
+        nodes,
+        wind,
+        &order,
+        0.0,
+        OnCollocationFailure::Fail,
+    )
+}
+
+/// What a tour does with a leg collocation cannot solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum OnCollocationFailure {
+    /// The leg's error is the plan's (waypoint missions: the one flight asked for). The fast
+    /// leg is then only the warm start, and may be missing.
+    Fail,
+    /// The leg keeps its fast trajectory, labelled `fast` (inspection tours, `plan::tours`);
+    /// the fast leg is then required.
+    KeepFast,
+}
+
+/// The legs through `order` (node indices), the first starting at mission time `start_s`,
+/// each after the previous one arrived plus its dwell, each planned by the mission's method
+/// with the forecast of its start time.
+pub(crate) fn fly_tour(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    wind: &WindField,
+    order: &[usize],
+    start_s: f64,
+    on_failure: OnCollocationFailure,
+) -> Result<Tour, PlanError> {
+    let mut legs = Vec::with_capacity(order.len().saturating_sub(1));
+    let mut clock_s = start_s;
+    for w in order.windows(2) {
+        let (from, to) = (w[0], w[1]);
         let problem = LegProblem {
             from: nodes[from].config,
             to: nodes[to].config,
@@ -282,28 +316,39 @@ fn waypoint_tour(
             source,
         };
         let fast = geometric::plan(&problem);
-        let method = mission.planner.trajectory;
-        let trajectory = match method {
-            TrajectoryMethod::Fast => fast.map_err(|e| leg_error(LegFailure::Fast(e)))?,
+        let (method, trajectory) = match (mission.planner.trajectory, on_failure) {
+            (TrajectoryMethod::Fast, _) => (
+                TrajectoryMethod::Fast,
+                fast.map_err(|e| leg_error(LegFailure::Fast(e)))?,
+            ),
             // Warm-started from the fast leg when there is one (collocation falls back to its
             // own straight-line guess otherwise).
-            TrajectoryMethod::Optimal => optimal_leg(&problem, mission, fast.as_ref().ok())
-                .map_err(|e| leg_error(LegFailure::Optimal(Box::new(e))))?,
+            (TrajectoryMethod::Optimal, OnCollocationFailure::Fail) => (
+                TrajectoryMethod::Optimal,
+                optimal_leg(&problem, mission, fast.as_ref().ok())
+                    .map_err(|e| leg_error(LegFailure::Optimal(Box::new(e))))?,
+            ),
+            (TrajectoryMethod::Optimal, OnCollocationFailure::KeepFast) => {
+                let fast = fast.map_err(|e| leg_error(LegFailure::Fast(e)))?;
+                match optimal_leg(&problem, mission, Some(&fast)) {
+                    Ok(t) => (TrajectoryMethod::Optimal, t),
+                    Err(_) => (TrajectoryMethod::Fast, fast),
+                }
+            }
         };
-        let leg = Leg {
+        clock_s += trajectory.duration_s() + nodes[to].dwell_s;
+        legs.push(Leg {
             from,
             to,
-            start_s: clock_s,
+            start_s: problem.start_s,
             method,
             trajectory,
-        };
-        clock_s += leg.trajectory.duration_s() + nodes[to].dwell_s;
-        legs.push(leg);
+        });
     }
     Ok(Tour {
-        nodes: (0..nodes.len()).collect(),
+        nodes: order.to_vec(),
         legs,
-        flight_time_s: clock_s,
+        flight_time_s: clock_s - start_s,
     })
 }
 
@@ -315,7 +360,7 @@ pub const MAX_REFINEMENTS: u32 = 2;
 /// trapezoidal error grows as h^2), the grid is doubled, warm-started from the coarser
 /// solution, at most [`MAX_REFINEMENTS`] times. Any other failure, or a miss on the finest
 /// grid, is the leg's error.
-pub(crate) fn optimal_leg(
+fn optimal_leg(
     problem: &LegProblem,
     mission: &Mission,
     guess: Option<&Trajectory>,
@@ -336,24 +381,17 @@ pub(crate) fn optimal_leg(
 fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<ControllerPlan, PlanError> {
     let c = &mission.control;
     let diag = |d: &[f64]| DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(d));
-    let magnitude = |lo: f64, hi: f64| lo.abs().max(hi.abs());
     match &mission.vehicle.kind {
-        VehicleKind::Airship(_) => {
+        VehicleKind::Airship(ir) => {
             let fallback = samples.first().copied().unwrap_or((0.0, 0.0, 1.0));
             let law = synthesis::airship_law(mission, fallback)?;
-            let l = law.model.limits();
-            let umax = [
-                magnitude(l.thrust_rate_n_per_s.min, l.thrust_rate_n_per_s.max),
-                magnitude(l.bank_rate_radps.min, l.bank_rate_radps.max),
-                magnitude(l.attack_rate_radps.min, l.attack_rate_radps.max),
-            ];
             let (gamma, chi, v) = c
                 .operating_points
                 .first()
                 .map_or(fallback, |o| (o.path_angle_rad, o.heading_rad, o.speed_mps));
             Ok(ControllerPlan {
                 q: diag(&c.q_diag),
-                r: r_matrix(c.r_scale, &umax),
+                r: r_weights(c.r_scale, &synthesis::airship_u_max(ir)),
                 m: diag(&c.m_diag),
                 operating_points: vec![OperatingGain {
                     path_angle_rad: gamma,
@@ -365,16 +403,9 @@ fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<Controll
         }
         VehicleKind::PointMass | VehicleKind::Quadrotor(_) => {
             let law = synthesis::kinematic_law(mission, samples)?;
-            let l = &law.limits;
-            let umax = [
-                magnitude(l.climb_rate_radps.0, l.climb_rate_radps.1),
-                magnitude(l.turn_rate_radps.0, l.turn_rate_radps.1),
-                magnitude(l.accel_mps2.0, l.accel_mps2.1),
-            ];
             // A planar mission's law is the planar model's (x, y, chi, V; controls chi', V'):
             // the plan gives its 4 x 4 Q, M and P and 2 x 2 R.
-            let keep = kinematic_rows(mission);
-            let controls: &[usize] = if keep.len() == 4 { &[1, 2] } else { &[0, 1, 2] };
+            let (keep, controls) = kinematic_indices(mission.limits.vertical.is_none());
             let operating_points = law
                 .schedule
                 .points
@@ -388,7 +419,7 @@ fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<Controll
                 .collect();
             Ok(ControllerPlan {
                 q: reduce(&diag(&c.q_diag), keep),
-                r: reduce(&r_matrix(c.r_scale, &umax), controls),
+                r: r_weights(c.r_scale, &kinematic_u_max(&law.limits, controls)),
                 m: reduce(&diag(&c.m_diag), keep),
                 operating_points,
             })
@@ -396,31 +427,9 @@ fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<Controll
     }
 }
 
-/// The kinematic law's state rows the plan gives: all six, or x, y, chi, V for a planar
-/// mission.
-fn kinematic_rows(mission: &Mission) -> &'static [usize] {
-    if mission.limits.vertical.is_none() {
-        &[0, 1, 4, 5]
-    } else {
-        &[0, 1, 2, 3, 4, 5]
-    }
-}
-
 /// The rows and columns `keep` of a square matrix.
 fn reduce(m: &DMatrix<f64>, keep: &[usize]) -> DMatrix<f64> {
     DMatrix::from_fn(keep.len(), keep.len(), |i, j| m[(keep[i], keep[j])])
-}
-
-/// `R = R_scale diag(1 / u_max^2)` (thesis 4.32); a zero `u_max` (a planar mission's climb
-/// rate) is left out by the caller.
-fn r_matrix(r_scale: f64, umax: &[f64; 3]) -> DMatrix<f64> {
-    DMatrix::from_fn(3, 3, |i, j| {
-        if i == j {
-            r_scale / (umax[i] * umax[i])
-        } else {
-            0.0
-        }
-    })
 }
 
 #[cfg(test)]

@@ -20,11 +20,9 @@
 //!    rounds, then the plan fails with the tour that does not fit. A warm-started optimum is
 //!    never slower than its fast leg, so the usual outcome is one round.
 
-use super::compile::{optimal_leg, Leg, NodeRole, PlanError, PlanNode, Tour};
-use super::geometric;
+use super::compile::{fly_tour, NodeRole, OnCollocationFailure, PlanError, PlanNode, Tour};
 use super::matrix::{self, TravelTimes};
-use super::LegProblem;
-use crate::ir::{Mission, TrajectoryMethod};
+use crate::ir::Mission;
 use crate::route;
 use crate::wind::WindField;
 
@@ -157,62 +155,22 @@ fn fly_tours(
         if k > 0 {
             clock_s += mission.vehicle.turnaround_s;
         }
-        let start_s = clock_s;
         let order: Vec<usize> = std::iter::once(0)
             .chain(r.iter().copied())
             .chain(std::iter::once(0))
             .collect();
-        let mut legs = Vec::with_capacity(order.len() - 1);
-        for w in order.windows(2) {
-            let (from, to) = (w[0], w[1]);
-            let problem = LegProblem {
-                from: nodes[from].config,
-                to: nodes[to].config,
-                limits: &mission.limits,
-                wind,
-                start_s: clock_s,
-                obstacles: &mission.obstacles,
-            };
-            let leg = plan_leg(mission, &problem, from, to, nodes)?;
-            clock_s += leg.trajectory.duration_s() + nodes[to].dwell_s;
-            legs.push(leg);
-        }
-        tours.push(Tour {
-            nodes: order,
-            legs,
-            flight_time_s: clock_s - start_s,
-        });
+        let tour = fly_tour(
+            mission,
+            nodes,
+            wind,
+            &order,
+            clock_s,
+            OnCollocationFailure::KeepFast,
+        )?;
+        clock_s += tour.flight_time_s;
+        tours.push(tour);
     }
     Ok(tours)
-}
-
-/// One leg by the mission's method, the fast leg when collocation fails (module doc, 4).
-fn plan_leg(
-    mission: &Mission,
-    problem: &LegProblem,
-    from: usize,
-    to: usize,
-    nodes: &[PlanNode],
-) -> Result<Leg, PlanError> {
-    let fast = geometric::plan(problem).map_err(|e| PlanError::Leg {
-        from: nodes[from].name.clone(),
-        to: nodes[to].name.clone(),
-        source: super::compile::LegFailure::Fast(e),
-    })?;
-    let (method, trajectory) = match mission.planner.trajectory {
-        TrajectoryMethod::Fast => (TrajectoryMethod::Fast, fast),
-        TrajectoryMethod::Optimal => match optimal_leg(problem, mission, Some(&fast)) {
-            Ok(t) => (TrajectoryMethod::Optimal, t),
-            Err(_) => (TrajectoryMethod::Fast, fast),
-        },
-    };
-    Ok(Leg {
-        from,
-        to,
-        start_s: problem.start_s,
-        method,
-        trajectory,
-    })
 }
 
 /// The inspection points as plan nodes.
