@@ -44,6 +44,14 @@ enum Command {
         #[arg(long, value_enum, default_value_t = PlanFormat::Json)]
         format: PlanFormat,
     },
+    /// Fly a mission's plan in closed loop under the true wind, with supervised re-planning.
+    Sim {
+        /// The .mission file.
+        file: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Solve a routing instance in VRPLIB format (see docs/routing.md).
     Route {
         /// The .vrp (or .atsp) file.
@@ -91,6 +99,7 @@ fn main() -> ExitCode {
             output,
             format,
         } => cli::plan::plan(&file, output.as_deref(), format),
+        Command::Sim { file, json } => cli::sim::sim(&cli::sim::SimArgs { file: &file, json }),
         Command::Route {
             file,
             time_limit,

@@ -4,6 +4,7 @@ pub mod check;
 pub mod output;
 pub mod plan;
 pub mod route;
+pub mod sim;
 
 use std::io::IsTerminal;
 

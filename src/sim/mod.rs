@@ -3,9 +3,12 @@
 //! by fixed-step RK4 or adaptive Dormand-Prince 5(4), and recorded at a chosen output rate.
 //!
 //! The trace is allocated once for the whole run ([`Trace::for_run`]); stepping never allocates.
-//! (The `missionc sim` command and supervision come with a later issue.)
+//! [`flight`] flies a compiled plan with supervision (`missionc sim`), [`report`] is what it
+//! reports.
 
+pub mod flight;
 pub mod integrate;
+pub mod report;
 
 use crate::model::{Dynamics, WindSample};
 use integrate::{dp5_step, next_step_factor, rk4_step_from, HermiteStep, Tolerance};

@@ -1,0 +1,122 @@
+//! `missionc sim`: check, plan (or read a plan), fly it with supervision, report.
+
+use super::{color, EXIT_ERRORS, EXIT_USAGE};
+use missionc::diagnostic::{render, render_diagnostic};
+use missionc::sim::flight::{fly, Flight};
+use missionc::sim::report::{PointOutcome, Report};
+use missionc::wind::WindField;
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+pub struct SimArgs<'a> {
+    pub file: &'a Path,
+    pub json: bool,
+}
+
+pub fn sim(args: &SimArgs) -> ExitCode {
+    let name = args.file.display().to_string();
+    let source = match std::fs::read_to_string(args.file) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: cannot read {name}: {e}");
+            return ExitCode::from(EXIT_USAGE);
+        }
+    };
+    let outcome = missionc::check_source(&source);
+    for p in outcome.problems.iter() {
+        eprint!("{}", render(&name, &source, p, color()));
+    }
+    let has_errors = outcome.has_errors();
+    let Some(mission) = outcome.mission.filter(|_| !has_errors) else {
+        return ExitCode::from(EXIT_ERRORS);
+    };
+    let plan = match missionc::plan::compile(&mission) {
+        Ok(p) => p,
+        Err(e) => {
+            eprint!("{}", render_diagnostic(&name, &source, e, color()));
+            return ExitCode::from(EXIT_ERRORS);
+        }
+    };
+    let truth = WindField::new(&mission.wind);
+    let flight = match fly(&mission, &plan, &truth) {
+        Ok(f) => f,
+        Err(e) => {
+            eprint!("{}", render_diagnostic(&name, &source, e, color()));
+            return ExitCode::from(EXIT_ERRORS);
+        }
+    };
+    let mut stdout = std::io::stdout().lock();
+    if args.json {
+        if !flight.report.is_finite() {
+            eprintln!(
+                "error[sim::non_finite]: internal error: the report holds a non-finite number"
+            );
+            return ExitCode::from(EXIT_ERRORS);
+        }
+        match serde_json::to_string_pretty(&flight.report) {
+            Ok(text) => {
+                let _ = writeln!(stdout, "{text}");
+            }
+            Err(e) => {
+                eprintln!("error: internal: cannot write the report: {e}");
+                return ExitCode::from(EXIT_ERRORS);
+            }
+        }
+    } else {
+        let _ = write!(stdout, "{}", text_report(&flight));
+    }
+    if flight.report.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_ERRORS)
+    }
+}
+
+/// The human report.
+pub fn text_report(flight: &Flight) -> String {
+    let r: &Report = &flight.report;
+    let mut out = String::new();
+    let verdict = if r.success { "success" } else { "FAILED" };
+    out += &format!("{}: {verdict}\n", r.mission);
+    if let Some(t) = r.track_s {
+        out += &format!("track of {t:.1} s flown\n");
+    }
+    for (k, t) in r.tours.iter().enumerate() {
+        let margin = t
+            .endurance_margin_s
+            .map_or(String::new(), |m| format!(", endurance margin {m:.1} s"));
+        out += &format!(
+            "tour {}: start {:.1} s, planned {:.1} s, flown {:.1} s{margin}; {} periodic and {} anticipated updates{}{}\n",
+            k + 1,
+            t.start_s,
+            t.planned_s,
+            t.flown_s,
+            t.periodic_updates,
+            t.anticipated_updates,
+            if t.failed_updates > 0 { format!(" ({} re-plans failed)", t.failed_updates) } else { String::new() },
+            if t.back_at_base { "" } else { "; NOT back at the base" },
+        );
+        for p in &t.points {
+            let what = match p.outcome {
+                PointOutcome::Reached => "reached",
+                PointOutcome::Overshot => "overshot (handed to the next point)",
+                PointOutcome::Missed => "MISSED",
+            };
+            out += &format!(
+                "  {:<20} {what} at {:.1} s ({:.2} m)\n",
+                p.name, p.at_s, p.distance_m
+            );
+        }
+    }
+    out += &format!(
+        "points inspected {}/{}; position error max {:.2} m, rms {:.2} m; {} periodic, {} anticipated updates\n",
+        r.points_inspected, r.points_total, r.max_position_error_m, r.rms_position_error_m, r.periodic_updates, r.anticipated_updates
+    );
+    match r.min_clearance_m {
+        Some(c) if r.collision => out += &format!("COLLISION: minimum clearance {c:.2} m\n"),
+        Some(c) => out += &format!("minimum obstacle clearance {c:.2} m\n"),
+        None => out += "no obstacles\n",
+    }
+    out
+}

@@ -1,0 +1,639 @@
+//! Flying a compiled plan in closed loop (`missionc sim`): each tour from the base, leg after
+//! leg, under the true wind (forecast, gusts, Venturi), with the supervision level of thesis
+//! 3.3.3 re-planning on the way. `docs/simulation.md` describes the choices.
+//!
+//! - The vehicle's own model and law fly it ([`vehicle`]): point mass and kinematic RCLF,
+//!   airship and its 9-state law, quadrotor and the saturation autopilot.
+//! - A leg starts on the plan's trajectory, placed at the time the vehicle actually starts it.
+//!   The law is told the forecast at the vehicle; the gusts are unknown to it and the planner.
+//! - An update ([`supervisor`]) re-plans from the measured configuration to the leg's target
+//!   with the wind measured at the vehicle held constant (3.3.3.1), with the fast generator
+//!   (the on-board planner: a few milliseconds). A failed re-plan keeps the reference.
+//! - A point is reached within the position tolerance. A vehicle that crosses the point's gate
+//!   (the plane through it across its ground direction) near it but outside the tolerance has
+//!   overshot it: the point is handed to the next one (3.3.3). The last point of a tour (the
+//!   base, or the last waypoint) is never handed on.
+//! - Dwell is flown: a quadrotor hovers on the point, the other kinds loiter on a circle in the
+//!   air mass at the point's speed.
+
+pub mod reference;
+pub mod supervisor;
+pub mod vehicle;
+
+use self::reference::{air_velocity, PathReference, PlanningWind};
+use self::supervisor::{Supervisor, UpdateKind};
+use self::vehicle::{Command, Measured, Vehicle};
+use super::report::{PointOutcome, PointReport, Record, RecordSample, Report, TourReport};
+use crate::control::autopilot::{AutopilotError, QuadrotorAutopilot};
+use crate::control::rclf::{KinematicRclf, SynthesisError};
+use crate::control::synthesis;
+use crate::ir::{Configuration, Mission, Obstacles, Task, VehicleKind};
+use crate::model::airship::TrimError;
+use crate::model::kinematic::{Kinematic, RateLimits};
+use crate::model::quadrotor::Quadrotor;
+use crate::model::WindSample;
+use crate::plan::compile::{NodeRole, Plan, Tour};
+use crate::plan::track::TrackReference;
+use crate::plan::{geometric, LegProblem, Sample, Trajectory};
+use crate::wind::WindField;
+use nalgebra::Vector3;
+
+/// A point not reached within three times its leg's planned time plus this is missed: room to
+/// come back after a gust of a few minutes.
+pub const GIVE_UP_AFTER_S: f64 = 300.0;
+
+/// Interval of the record, s.
+pub const RECORD_PERIOD_S: f64 = 0.5;
+
+/// A point counts as overshot when its gate is crossed within this many position tolerances.
+pub const CAPTURE_TOLERANCES: f64 = 4.0;
+
+/// Why a flight could not be flown.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum FlightError {
+    #[error("the tracking law cannot be built: {0}")]
+    #[diagnostic(
+        code(sim::controller),
+        help("the plan's operating points must be stabilisable (see `missionc plan`)")
+    )]
+    Controller(#[from] SynthesisError),
+    #[error("the quadrotor autopilot cannot be built: {0}")]
+    #[diagnostic(
+        code(sim::autopilot),
+        help("check the vehicle's thrust range: it must lift the mass with a reserve")
+    )]
+    Autopilot(#[from] AutopilotError),
+    #[error("the airship cannot be trimmed at its start: {0}")]
+    #[diagnostic(
+        code(sim::trim),
+        help("check the airship's limits and the base's speed")
+    )]
+    Trim(#[from] TrimError),
+    #[error("the flight diverged (non-finite state) at t = {t_s:.2} s")]
+    #[diagnostic(
+        code(sim::diverged),
+        help("the vehicle was driven outside its model's domain; please report this mission")
+    )]
+    Diverged { t_s: f64 },
+}
+
+/// A flown mission: the report and the record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flight {
+    pub report: Report,
+    pub record: Record,
+}
+
+/// Flies `plan` (compiled from `mission`) in the true wind `truth` (the mission's own wind, or
+/// one with other gusts for Monte Carlo runs).
+pub fn fly(mission: &Mission, plan: &Plan, truth: &WindField) -> Result<Flight, FlightError> {
+    let forecast = WindField::new(&mission.wind);
+    let mut ctx = Context {
+        mission,
+        forecast: &forecast,
+        truth,
+        record: Record::default(),
+        errors: Errors::default(),
+        min_clearance_m: None,
+        next_record_s: 0.0,
+    };
+    let law = kinematic_law(mission, plan)?;
+    let (tours, track_s) = match &mission.task {
+        Task::Track(track) => {
+            let reference = TrackReference::new(track);
+            let mut v = ctx.vehicle(&law, &track.initial, 0.0)?;
+            fly_track(&mut ctx, &mut v, &reference)?;
+            (Vec::new(), Some(reference.duration_s()))
+        }
+        _ => {
+            let mut reports = Vec::with_capacity(plan.tours.len());
+            let mut free_at_s = 0.0f64;
+            for (k, tour) in plan.tours.iter().enumerate() {
+                let planned_start = tour.legs.first().map_or(0.0, |l| l.start_s);
+                let start = planned_start.max(free_at_s);
+                let report = fly_tour(&mut ctx, &law, plan, k, tour, start)?;
+                free_at_s = start + report.flown_s + mission.vehicle.turnaround_s;
+                reports.push(report);
+            }
+            (reports, None)
+        }
+    };
+    let points_total = tours.iter().map(|t| t.points.len()).sum();
+    let points_inspected = tours
+        .iter()
+        .flat_map(|t| &t.points)
+        .filter(|p| p.counts())
+        .count();
+    let collision = ctx.min_clearance_m.is_some_and(|c| c <= 0.0);
+    let within_endurance = tours
+        .iter()
+        .all(|t| t.back_at_base && t.endurance_margin_s.is_none_or(|m| m >= 0.0));
+    let report = Report {
+        mission: mission.name.clone(),
+        success: points_inspected == points_total && !collision && within_endurance,
+        points_inspected,
+        points_total,
+        max_position_error_m: ctx.errors.max_m,
+        rms_position_error_m: ctx.errors.rms_m(),
+        periodic_updates: tours.iter().map(|t| t.periodic_updates).sum(),
+        anticipated_updates: tours.iter().map(|t| t.anticipated_updates).sum(),
+        min_clearance_m: ctx.min_clearance_m,
+        collision,
+        tours,
+        track_s,
+    };
+    Ok(Flight {
+        report,
+        record: ctx.record,
+    })
+}
+
+/// The kinematic law of the plan: the mission's weights at the plan's operating points (the
+/// same Riccati solves as `missionc plan`, so the same P).
+fn kinematic_law(mission: &Mission, plan: &Plan) -> Result<Option<KinematicRclf>, FlightError> {
+    if let VehicleKind::Airship(_) = mission.vehicle.kind {
+        return Ok(None);
+    }
+    let points: Vec<(f64, f64, f64)> = plan
+        .controller
+        .operating_points
+        .iter()
+        .map(|g| (g.path_angle_rad, g.heading_rad, g.speed_mps))
+        .collect();
+    let mut m = mission.clone();
+    if m.control.operating_points.is_empty() {
+        // Automatic points were chosen by the plan: use them as given.
+        m.control.operating_points = points
+            .iter()
+            .map(|&(g, c, v)| crate::ir::OperatingPoint {
+                path_angle_rad: g,
+                heading_rad: c,
+                speed_mps: v,
+                span: mission.span,
+            })
+            .collect();
+    }
+    Ok(Some(synthesis::kinematic_law(&m, &points)?))
+}
+
+#[derive(Debug, Default)]
+struct Errors {
+    max_m: f64,
+    sum_sq: f64,
+    n: usize,
+}
+
+impl Errors {
+    fn add(&mut self, e: f64) {
+        self.max_m = self.max_m.max(e);
+        self.sum_sq += e * e;
+        self.n += 1;
+    }
+    fn rms_m(&self) -> f64 {
+        if self.n == 0 {
+            0.0
+        } else {
+            (self.sum_sq / self.n as f64).sqrt()
+        }
+    }
+}
+
+struct Context<'a> {
+    mission: &'a Mission,
+    forecast: &'a WindField,
+    truth: &'a WindField,
+    record: Record,
+    errors: Errors,
+    min_clearance_m: Option<f64>,
+    next_record_s: f64,
+}
+
+/// One control period's bookkeeping input.
+struct Instant<'r> {
+    t: f64,
+    tour: usize,
+    measured: Measured,
+    reference: Option<&'r crate::control::rclf::Reference>,
+    control: [f64; 3],
+    dwelling: bool,
+}
+
+impl Context<'_> {
+    fn vehicle(
+        &self,
+        law: &Option<KinematicRclf>,
+        c: &Configuration,
+        t: f64,
+    ) -> Result<Vehicle, FlightError> {
+        let m = self.mission;
+        match (&m.vehicle.kind, law) {
+            (VehicleKind::Airship(_), _) => {
+                let law =
+                    synthesis::airship_law(m, (c.path_angle_rad, c.heading_rad, c.speed_mps))?;
+                let x = law.model.trim_state(
+                    &c.position_m,
+                    c.path_angle_rad,
+                    c.heading_rad,
+                    c.speed_mps,
+                    &WindSample::calm(),
+                )?;
+                Ok(Vehicle::airship(law, x))
+            }
+            (VehicleKind::Quadrotor(q), Some(law)) => {
+                let model = Quadrotor::from_ir(q);
+                let autopilot = QuadrotorAutopilot::with_defaults(&model)?;
+                let wind = self.forecast.forecast(t, &c.position_m);
+                Ok(Vehicle::quadrotor(model, autopilot, law.clone(), c, wind))
+            }
+            (_, Some(law)) => Ok(Vehicle::point_mass(
+                Kinematic {
+                    limits: RateLimits::from_limits(&m.limits),
+                },
+                law.clone(),
+                c,
+            )),
+            (_, None) => Err(FlightError::Controller(SynthesisError::NotAnAirship)),
+        }
+    }
+
+    fn measure(&self, v: &Vehicle, t: f64) -> Measured {
+        let p = v.position();
+        v.measure(self.truth.truth(t, &p), self.mission.limits.speed_mps.min)
+    }
+
+    /// Clearance, errors and the record at one control instant.
+    fn observe(&mut self, i: Instant) -> Result<(), FlightError> {
+        let p = i.measured.position_m;
+        if !p.iter().all(|x| x.is_finite()) {
+            return Err(FlightError::Diverged { t_s: i.t });
+        }
+        if let Some(d) = clearance(&self.mission.obstacles, &p) {
+            self.min_clearance_m = Some(self.min_clearance_m.map_or(d, |m: f64| m.min(d)));
+        }
+        let (error_m, reference_m, reference) = match i.reference {
+            Some(r) => {
+                let rp = Vector3::new(r.state[0], r.state[1], r.state[2]);
+                ((p - rp).norm(), rp, [r.state[3], r.state[4], r.state[5]])
+            }
+            None => (0.0, p, [0.0; 3]),
+        };
+        if i.reference.is_some() && !i.dwelling {
+            self.errors.add(error_m);
+        }
+        if i.t + 1e-9 >= self.next_record_s {
+            self.next_record_s = i.t + RECORD_PERIOD_S;
+            let c = i.measured.config;
+            self.record.samples.push(RecordSample {
+                t_s: i.t,
+                tour: i.tour,
+                position_m: p,
+                reference_m,
+                flown: [c.path_angle_rad, c.heading_rad, c.speed_mps],
+                reference,
+                control: i.control,
+                error_m,
+                dwelling: i.dwelling,
+            });
+        }
+        Ok(())
+    }
+}
+
+fn clearance(obstacles: &Obstacles, p: &Vector3<f64>) -> Option<f64> {
+    obstacles
+        .items
+        .iter()
+        .map(|o| o.shape.distance(p))
+        .reduce(f64::min)
+}
+
+fn fly_track(
+    ctx: &mut Context,
+    v: &mut Vehicle,
+    reference: &TrackReference,
+) -> Result<(), FlightError> {
+    let dt = v.control_period_s();
+    let steps = (reference.duration_s() / dt).round() as usize;
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let r = reference.at(t);
+        let measured = ctx.measure(v, t);
+        let control = v.last_control();
+        ctx.observe(Instant {
+            t,
+            tour: 0,
+            measured,
+            reference: Some(&r),
+            control: [control[0], control[1], control[2]],
+            dwelling: false,
+        })?;
+        if k < steps {
+            let known = ctx.forecast.forecast(t, &measured.position_m);
+            v.step(t, dt, &Command::Track(r), known, ctx.truth);
+        }
+    }
+    Ok(())
+}
+
+/// The measured configuration made a valid start for the planner: speed and path angle within
+/// the limits, level at the target's altitude on a planar mission.
+fn planner_start(mission: &Mission, measured: &Configuration, to: &Configuration) -> Configuration {
+    let l = &mission.limits;
+    let mut c = *measured;
+    c.speed_mps = c.speed_mps.clamp(l.speed_mps.min, l.speed_mps.max);
+    match &l.vertical {
+        Some(v) => {
+            c.path_angle_rad = c
+                .path_angle_rad
+                .clamp(v.path_angle_rad.min, v.path_angle_rad.max)
+        }
+        None => {
+            c.path_angle_rad = 0.0;
+            c.position_m.z = to.position_m.z;
+        }
+    }
+    c
+}
+
+/// A re-plan from `from` to `to` with the wind `w` held constant (thesis 3.3.3.1).
+fn replan(
+    mission: &Mission,
+    from: &Configuration,
+    to: &Configuration,
+    w: Vector3<f64>,
+) -> Option<Trajectory> {
+    let wind = WindField::constant(w);
+    let problem = LegProblem {
+        from: planner_start(mission, from, to),
+        to: *to,
+        limits: &mission.limits,
+        wind: &wind,
+        start_s: 0.0,
+        obstacles: &mission.obstacles,
+    };
+    geometric::plan(&problem).ok()
+}
+
+/// `T_c`: the fast generator's time from `from` to `to` in the constant wind `w`.
+fn remaining_s(
+    mission: &Mission,
+    from: &Configuration,
+    to: &Configuration,
+    w: Vector3<f64>,
+) -> Option<f64> {
+    let wind = WindField::constant(w);
+    let problem = LegProblem {
+        from: planner_start(mission, from, to),
+        to: *to,
+        limits: &mission.limits,
+        wind: &wind,
+        start_s: 0.0,
+        obstacles: &mission.obstacles,
+    };
+    geometric::leg_time(&problem).ok()
+}
+
+/// A loiter: one circle in the air mass through `c` at its speed and a turn rate that closes it
+/// in `duration_s` (at least half the turn-rate limit), drifting with the wind `w`.
+fn loiter(mission: &Mission, c: &Configuration, w: Vector3<f64>, duration_s: f64) -> Trajectory {
+    let max_rate = mission
+        .limits
+        .turn_rate_radps
+        .max
+        .min(-mission.limits.turn_rate_radps.min);
+    let omega = (std::f64::consts::TAU / duration_s).max(0.5 * max_rate);
+    let (v, chi0) = (c.speed_mps, c.heading_rad);
+    let r = v / omega;
+    let n = (duration_s / 0.5).ceil().max(2.0) as usize;
+    let samples = (0..=n)
+        .map(|k| {
+            let t = duration_s * k as f64 / n as f64;
+            let chi = chi0 + omega * t;
+            let p = c.position_m
+                + Vector3::new(
+                    r * (chi.sin() - chi0.sin()),
+                    -r * (chi.cos() - chi0.cos()),
+                    0.0,
+                )
+                + w * t;
+            Sample {
+                t_s: t,
+                position_m: p,
+                path_angle_rad: 0.0,
+                heading_rad: chi,
+                speed_mps: v,
+                control: Vector3::new(0.0, if k < n { omega } else { 0.0 }, 0.0),
+            }
+        })
+        .collect();
+    Trajectory { samples }
+}
+
+/// Per-tour counters.
+#[derive(Default)]
+struct TourCount {
+    periodic: usize,
+    anticipated: usize,
+    failed: usize,
+    max_error_m: f64,
+}
+
+fn fly_tour(
+    ctx: &mut Context,
+    law: &Option<KinematicRclf>,
+    plan: &Plan,
+    k: usize,
+    tour: &Tour,
+    start_s: f64,
+) -> Result<TourReport, FlightError> {
+    let mission = ctx.mission;
+    let base = plan.nodes[tour.nodes[0]].config;
+    let mut v = ctx.vehicle(law, &base, start_s)?;
+    let dt = v.control_period_s();
+    let tol = mission.supervision.position_tolerance_m;
+    let mut t = start_s;
+    let mut count = TourCount::default();
+    let mut points = Vec::new();
+    let hovers = matches!(mission.vehicle.kind, VehicleKind::Quadrotor(_));
+    let mut j = 0;
+    while j < tour.legs.len() {
+        let leg = &tour.legs[j];
+        let target_node = &plan.nodes[leg.to];
+        let target = target_node.config;
+        let last = j + 1 == tour.legs.len();
+        let mut reference = PathReference {
+            trajectory: leg.trajectory.clone(),
+            origin_s: t,
+            wind: PlanningWind::Forecast {
+                field: ctx.forecast.clone(),
+                start_s: leg.start_s,
+            },
+        };
+        let mut supervisor =
+            Supervisor::new(mission.supervision, t, reference.trajectory.duration_s());
+        let deadline = t + 3.0 * leg.trajectory.duration_s() + GIVE_UP_AFTER_S;
+        let ground_dir = {
+            let g = air_velocity(target.path_angle_rad, target.heading_rad, target.speed_mps)
+                + ctx.forecast.forecast(
+                    leg.start_s + leg.trajectory.duration_s(),
+                    &target.position_m,
+                );
+            if g.norm() > 1e-6 {
+                g.normalize()
+            } else {
+                air_velocity(target.path_angle_rad, target.heading_rad, 1.0)
+            }
+        };
+        let mut previous_gate: Option<f64> = None;
+        let outcome = loop {
+            let measured = ctx.measure(&v, t);
+            let offset = measured.position_m - target.position_m;
+            let distance = offset.norm();
+            let gate = offset.dot(&ground_dir);
+            if distance <= tol {
+                break (PointOutcome::Reached, distance);
+            }
+            if !last
+                && previous_gate.is_some_and(|g| g < 0.0)
+                && gate >= 0.0
+                && distance <= CAPTURE_TOLERANCES * tol
+            {
+                break (PointOutcome::Overshot, distance);
+            }
+            if t > deadline {
+                break (PointOutcome::Missed, distance);
+            }
+            previous_gate = Some(gate);
+            // Supervision.
+            let r = reference.at(t);
+            let rp = Vector3::new(r.state[0], r.state[1], r.state[2]);
+            let w = ctx.truth.truth(t, &measured.position_m);
+            let due = supervisor.due(t, (measured.position_m - rp).norm(), || {
+                remaining_s(mission, &measured.config, &target, w)
+            });
+            let r = if let Some(kind) = due {
+                ctx.record.updates.push((t, kind));
+                match kind {
+                    UpdateKind::Periodic => count.periodic += 1,
+                    _ => count.anticipated += 1,
+                }
+                let remaining = (reference.end_s() - t).max(0.0);
+                let candidate = replan(mission, &measured.config, &target, w).filter(|c| {
+                    kind == UpdateKind::Spatial || supervisor::replaces(c.duration_s(), remaining)
+                });
+                match candidate {
+                    Some(trajectory) => {
+                        supervisor.restart(t, trajectory.duration_s());
+                        reference = PathReference {
+                            trajectory,
+                            origin_s: t,
+                            wind: PlanningWind::Constant(w),
+                        };
+                        v.reset_virtual(&measured.config);
+                    }
+                    None => {
+                        if kind == UpdateKind::Spatial {
+                            count.failed += 1;
+                        }
+                        supervisor.restart(t, remaining);
+                    }
+                }
+                reference.at(t)
+            } else {
+                r
+            };
+            let control = v.last_control();
+            ctx.observe(Instant {
+                t,
+                tour: k,
+                measured,
+                reference: Some(&r),
+                control: [control[0], control[1], control[2]],
+                dwelling: false,
+            })?;
+            let e = (measured.position_m - Vector3::new(r.state[0], r.state[1], r.state[2])).norm();
+            count.max_error_m = count.max_error_m.max(e);
+            let known = ctx.forecast.forecast(t, &measured.position_m);
+            v.step(t, dt, &Command::Track(r), known, ctx.truth);
+            t += dt;
+        };
+        points.push(PointReport {
+            name: target_node.name.clone(),
+            waypoint: target_node.role == NodeRole::Waypoint,
+            outcome: outcome.0,
+            at_s: t,
+            distance_m: outcome.1,
+        });
+        // Dwell, when the point was reached.
+        if outcome.0 == PointOutcome::Reached && target_node.dwell_s > 0.0 {
+            let until = t + target_node.dwell_s;
+            let measured = ctx.measure(&v, t);
+            let w = ctx.truth.truth(t, &measured.position_m);
+            let circle = PathReference {
+                trajectory: loiter(mission, &measured.config, w, target_node.dwell_s),
+                origin_s: t,
+                wind: PlanningWind::Constant(w),
+            };
+            v.reset_virtual(&measured.config);
+            while t < until - 1e-9 {
+                let measured = ctx.measure(&v, t);
+                let command = if hovers {
+                    Command::Hold {
+                        position_m: target.position_m,
+                        yaw_rad: target.heading_rad,
+                    }
+                } else {
+                    Command::Track(circle.at(t))
+                };
+                let control = v.last_control();
+                ctx.observe(Instant {
+                    t,
+                    tour: k,
+                    measured,
+                    reference: None,
+                    control: [control[0], control[1], control[2]],
+                    dwelling: true,
+                })?;
+                let known = ctx.forecast.forecast(t, &measured.position_m);
+                v.step(t, dt, &command, known, ctx.truth);
+                t += dt;
+            }
+            let measured = ctx.measure(&v, t);
+            v.reset_virtual(&measured.config);
+        }
+        if outcome.0 != PointOutcome::Reached && plan.nodes[leg.to].role == NodeRole::Base {
+            // The base was not reached: the tour ends where the vehicle is.
+            j = tour.legs.len();
+        } else {
+            j += 1;
+        }
+    }
+    let flown_s = t - start_s;
+    // The base's return is not an inspection: only points other than the base count.
+    let points: Vec<PointReport> = points
+        .into_iter()
+        .zip(tour.legs.iter())
+        .filter(|(_, leg)| plan.nodes[leg.to].role != NodeRole::Base)
+        .map(|(p, _)| p)
+        .collect();
+    let back = match tour.legs.last() {
+        Some(l) if plan.nodes[l.to].role == NodeRole::Base => {
+            let home = plan.nodes[l.to].config.position_m;
+            (ctx.measure(&v, t).position_m - home).norm() <= tol
+        }
+        _ => true,
+    };
+    let report = TourReport {
+        planned_s: tour.flight_time_s,
+        flown_s,
+        endurance_margin_s: mission.vehicle.endurance_s.map(|e| e - flown_s),
+        start_s,
+        back_at_base: back,
+        points,
+        periodic_updates: count.periodic,
+        anticipated_updates: count.anticipated,
+        failed_updates: count.failed,
+        max_position_error_m: count.max_error_m,
+    };
+    Ok(report)
+}

@@ -1,0 +1,128 @@
+//! What a simulated flight reports (`missionc sim`, `docs/simulation.md`), and what it records
+//! for the plots.
+
+use super::flight::supervisor::UpdateKind;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// How an inspection point or waypoint ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PointOutcome {
+    /// Came within the position tolerance (and, for an inspection, flew its dwell).
+    Reached,
+    /// Passed the point's gate, blown past it: handed to the next point (thesis 3.3.3).
+    Overshot,
+    /// Not reached within three times the leg's planned time plus a minute.
+    Missed,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointReport {
+    pub name: String,
+    /// A way-configuration (fly-by) rather than an inspection point.
+    pub waypoint: bool,
+    pub outcome: PointOutcome,
+    /// Mission time of the outcome, s.
+    pub at_s: f64,
+    /// Distance to the point then, m.
+    pub distance_m: f64,
+}
+
+impl PointReport {
+    /// Whether the point counts as done: an inspection point reached (its dwell flown), a
+    /// waypoint reached or overshot (a fly-by point passed by the wind is handed to the next
+    /// one, thesis 3.3.3; the report says so).
+    pub fn counts(&self) -> bool {
+        match self.outcome {
+            PointOutcome::Reached => true,
+            PointOutcome::Overshot => self.waypoint,
+            PointOutcome::Missed => false,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TourReport {
+    pub planned_s: f64,
+    pub flown_s: f64,
+    /// Endurance minus flown time; `None` without an endurance.
+    pub endurance_margin_s: Option<f64>,
+    pub start_s: f64,
+    /// Whether an inspection tour ended back at its base (always true for waypoints).
+    pub back_at_base: bool,
+    pub points: Vec<PointReport>,
+    pub periodic_updates: usize,
+    pub anticipated_updates: usize,
+    /// Updates whose re-plan found no leg (the previous reference was kept).
+    pub failed_updates: usize,
+    pub max_position_error_m: f64,
+}
+
+/// The whole flight.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    pub mission: String,
+    /// Every point reached, no collision, every tour within endurance (and back at the base).
+    pub success: bool,
+    pub points_inspected: usize,
+    pub points_total: usize,
+    pub max_position_error_m: f64,
+    pub rms_position_error_m: f64,
+    pub periodic_updates: usize,
+    pub anticipated_updates: usize,
+    /// Smallest distance to an obstacle's surface over the flight; `None` without obstacles.
+    pub min_clearance_m: Option<f64>,
+    pub collision: bool,
+    pub tours: Vec<TourReport>,
+    /// Flown time of a track mission's reference, s (`None` for tours).
+    pub track_s: Option<f64>,
+}
+
+/// One recorded instant (every [`super::flight::RECORD_PERIOD_S`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordSample {
+    pub t_s: f64,
+    /// Index of the tour (0 for a track).
+    pub tour: usize,
+    pub position_m: Vector3<f64>,
+    pub reference_m: Vector3<f64>,
+    /// Flown (gamma, chi, V) through the measured wind and the reference's.
+    pub flown: [f64; 3],
+    pub reference: [f64; 3],
+    /// The kinematic rates commanded (airship: actuator rates).
+    pub control: [f64; 3],
+    pub error_m: f64,
+    /// Whether the vehicle was dwelling (hover or loiter).
+    pub dwelling: bool,
+}
+
+/// The record of a flight: samples and the update instants.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Record {
+    pub samples: Vec<RecordSample>,
+    pub updates: Vec<(f64, UpdateKind)>,
+}
+
+impl Report {
+    /// Whether every number of the report is finite (the JSON writer's precondition).
+    pub fn is_finite(&self) -> bool {
+        let mut numbers = vec![
+            self.max_position_error_m,
+            self.rms_position_error_m,
+            self.min_clearance_m.unwrap_or(0.0),
+            self.track_s.unwrap_or(0.0),
+        ];
+        for t in &self.tours {
+            numbers.extend([
+                t.planned_s,
+                t.flown_s,
+                t.start_s,
+                t.max_position_error_m,
+                t.endurance_margin_s.unwrap_or(0.0),
+            ]);
+            numbers.extend(t.points.iter().flat_map(|p| [p.at_s, p.distance_m]));
+        }
+        numbers.iter().all(|x| x.is_finite())
+    }
+}
