@@ -51,6 +51,13 @@ enum Command {
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
+        /// Fly the plan this many times with seeded random gusts; report the success rate and
+        /// error percentiles.
+        #[arg(long, value_name = "N")]
+        monte_carlo: Option<usize>,
+        /// Seed of the Monte Carlo gusts.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
     },
     /// Solve a routing instance in VRPLIB format (see docs/routing.md).
     Route {
@@ -99,7 +106,17 @@ fn main() -> ExitCode {
             output,
             format,
         } => cli::plan::plan(&file, output.as_deref(), format),
-        Command::Sim { file, json } => cli::sim::sim(&cli::sim::SimArgs { file: &file, json }),
+        Command::Sim {
+            file,
+            json,
+            monte_carlo,
+            seed,
+        } => cli::sim::sim(&cli::sim::SimArgs {
+            file: &file,
+            json,
+            monte_carlo,
+            seed,
+        }),
         Command::Route {
             file,
             time_limit,

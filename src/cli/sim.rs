@@ -12,6 +12,8 @@ use std::process::ExitCode;
 pub struct SimArgs<'a> {
     pub file: &'a Path,
     pub json: bool,
+    pub monte_carlo: Option<usize>,
+    pub seed: u64,
 }
 
 pub fn sim(args: &SimArgs) -> ExitCode {
@@ -38,6 +40,9 @@ pub fn sim(args: &SimArgs) -> ExitCode {
             return ExitCode::from(EXIT_ERRORS);
         }
     };
+    if let Some(runs) = args.monte_carlo {
+        return monte_carlo(&mission, &plan, runs, args.seed, args.json, &name, &source);
+    }
     let truth = WindField::new(&mission.wind);
     let flight = match fly(&mission, &plan, &truth) {
         Ok(f) => f,
@@ -119,4 +124,84 @@ pub fn text_report(flight: &Flight) -> String {
         None => out += "no obstacles\n",
     }
     out
+}
+
+fn monte_carlo(
+    mission: &missionc::ir::Mission,
+    plan: &missionc::plan::Plan,
+    runs: usize,
+    seed: u64,
+    json: bool,
+    name: &str,
+    source: &str,
+) -> ExitCode {
+    let report = match missionc::sim::monte_carlo::monte_carlo(mission, plan, runs, seed) {
+        Ok(r) => r,
+        Err(e) => {
+            eprint!("{}", render_diagnostic(name, source, e, color()));
+            return ExitCode::from(EXIT_ERRORS);
+        }
+    };
+    let mut stdout = std::io::stdout().lock();
+    if json {
+        match serde_json::to_string_pretty(&report) {
+            Ok(text) if text_is_finite(&report) => {
+                let _ = writeln!(stdout, "{text}");
+            }
+            _ => {
+                eprintln!(
+                    "error[sim::non_finite]: internal error: the report holds a non-finite number"
+                );
+                return ExitCode::from(EXIT_ERRORS);
+            }
+        }
+    } else {
+        let p = |q: &missionc::sim::monte_carlo::Percentiles| {
+            format!(
+                "p50 {:.2}, p90 {:.2}, p99 {:.2}, max {:.2} m",
+                q.p50, q.p90, q.p99, q.max
+            )
+        };
+        let _ = writeln!(
+            stdout,
+            "{}: {} runs with random gusts (seed {seed}), {} successful ({:.1} %)",
+            mission.name,
+            report.runs,
+            report.successes,
+            100.0 * report.success_rate
+        );
+        let _ = writeln!(
+            stdout,
+            "max position error: {}",
+            p(&report.max_position_error_m)
+        );
+        let _ = writeln!(
+            stdout,
+            "rms position error: {}",
+            p(&report.rms_position_error_m)
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+fn text_is_finite(r: &missionc::sim::monte_carlo::MonteCarloReport) -> bool {
+    let q = |p: &missionc::sim::monte_carlo::Percentiles| [p.p50, p.p90, p.p99, p.max];
+    q(&r.max_position_error_m)
+        .iter()
+        .chain(q(&r.rms_position_error_m).iter())
+        .chain(std::iter::once(&r.success_rate))
+        .chain(
+            r.outcomes
+                .iter()
+                .flat_map(|o| {
+                    [
+                        o.max_position_error_m,
+                        o.rms_position_error_m,
+                        o.min_clearance_m.unwrap_or(0.0),
+                    ]
+                })
+                .collect::<Vec<_>>()
+                .iter(),
+        )
+        .all(|x| x.is_finite())
 }

@@ -13,7 +13,7 @@ pub mod instance;
 mod local_search;
 mod penalty;
 mod population;
-mod rng;
+pub(crate) mod rng;
 pub mod solution;
 mod split;
 pub mod vrplib;

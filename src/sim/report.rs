@@ -97,11 +97,25 @@ pub struct RecordSample {
     pub dwelling: bool,
 }
 
-/// The record of a flight: samples and the update instants.
+/// A reference replaced at an update: how far the new one starts from the old one at that
+/// instant (the discontinuities of the thesis's Figures 3.17-3.20).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Replan {
+    pub t_s: f64,
+    pub kind: UpdateKind,
+    pub position_jump_m: f64,
+    pub path_angle_jump_rad: f64,
+    pub heading_jump_rad: f64,
+    pub speed_jump_mps: f64,
+}
+
+/// The record of a flight: samples, the update instants, and the updates that replaced the
+/// reference.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Record {
     pub samples: Vec<RecordSample>,
     pub updates: Vec<(f64, UpdateKind)>,
+    pub replans: Vec<Replan>,
 }
 
 impl Report {

@@ -6,4 +6,5 @@ mod diagnostics;
 mod examples;
 mod robustness;
 mod route;
+mod sim;
 mod tracking;

@@ -23,7 +23,7 @@ pub mod vehicle;
 use self::reference::{air_velocity, PathReference, PlanningWind};
 use self::supervisor::{Supervisor, UpdateKind};
 use self::vehicle::{Command, Measured, Vehicle};
-use super::report::{PointOutcome, PointReport, Record, RecordSample, Report, TourReport};
+use super::report::{PointOutcome, PointReport, Record, RecordSample, Replan, Report, TourReport};
 use crate::control::autopilot::{AutopilotError, QuadrotorAutopilot};
 use crate::control::rclf::{KinematicRclf, SynthesisError};
 use crate::control::synthesis;
@@ -524,12 +524,23 @@ fn fly_tour(
                 match candidate {
                     Some(trajectory) => {
                         supervisor.restart(t, trajectory.duration_s());
+                        let before = r;
                         reference = PathReference {
                             trajectory,
                             origin_s: t,
                             wind: PlanningWind::Constant(w),
                         };
                         v.reset_virtual(&measured.config);
+                        let after = reference.at(t);
+                        let d = after.state - before.state;
+                        ctx.record.replans.push(Replan {
+                            t_s: t,
+                            kind,
+                            position_jump_m: d.fixed_rows::<3>(0).norm(),
+                            path_angle_jump_rad: d[3].abs(),
+                            heading_jump_rad: crate::control::rclf::wrap_angle(d[4]).abs(),
+                            speed_jump_mps: d[5].abs(),
+                        });
                     }
                     None => {
                         if kind == UpdateKind::Spatial {
