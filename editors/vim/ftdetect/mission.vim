@@ -1,0 +1,2 @@
+" The .mission files of missionc.
+autocmd BufNewFile,BufRead *.mission setfiletype mission
