@@ -46,6 +46,24 @@ test("the diagnostics corpus (invalid missions) is highlighted as the reference 
   assert.deepEqual(problems, []);
 });
 
+test("the code blocks of docs/language.md and README.md are highlighted as the reference lexer reads them", async () => {
+  const grammar = await loadGrammar();
+  const problems = [];
+  let blocks = 0;
+  for (const doc of ["docs/language.md", "README.md"]) {
+    const text = fs.readFileSync(path.join(language.ROOT, doc), "utf8");
+    // Unlabelled fences: the documents' mission text (other languages are labelled: sh, json).
+    for (const m of text.matchAll(/^```(\w*)\n([\s\S]*?)^```/gm)) {
+      if (m[1] !== "" && m[1] !== "mission") continue;
+      const line = text.slice(0, m.index).split("\n").length + 1;
+      problems.push(...disagreements(grammar, m[2], lang, `${doc} (block at line ${line})`));
+      blocks++;
+    }
+  }
+  assert.ok(blocks >= 20, `only ${blocks} code blocks`);
+  assert.deepEqual(problems, []);
+});
+
 // Lines where a naive grammar goes wrong (docs/language.md section 1).
 const TRICKY = [
   "limits { speed 0.2 m/s .. 4 m/s; turn_rate -30 deg/s .. 30 deg/s; accel -1 m/s^2 .. 1 m/s^2 }",
