@@ -7,8 +7,8 @@
 //! configuration. `T_k - h` is what update k still expects, so `e_ct` is the drift of the
 //! predicted arrival. We compare positions only in `e_s` (the configuration's angles and speed
 //! are the tracking law's business) and evaluate `T_c` with the fast generator every
-//! [`TEMPORAL_CHECK_S`] rather than continuously (one leg time each, a few tens of
-//! microseconds).
+//! [`TEMPORAL_CHECK_S`] rather than continuously (a leg time each: tens of microseconds near a
+//! structure, up to a millisecond on an airship's kilometre legs in wind).
 
 use crate::ir::Supervision;
 
@@ -29,7 +29,7 @@ pub fn replaces(new_s: f64, remaining_s: f64) -> bool {
     new_s <= remaining_s * (1.0 + KEEP_FRACTION) + KEEP_SLACK_S
 }
 
-/// How often `T_c` is predicted, s.
+/// How often `T_c` is predicted at most, s.
 pub const TEMPORAL_CHECK_S: f64 = 1.0;
 
 /// Why the reference is recomputed.

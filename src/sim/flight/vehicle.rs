@@ -61,10 +61,16 @@ pub enum Vehicle {
         law: AirshipRclf,
         x: AirshipState,
         u: SVector<f64, 3>,
-        /// The last actuator trim of a reference (kept when a reference cannot be trimmed).
+        /// The last actuator trim of a reference (kept when a reference cannot be trimmed) and
+        /// the reference's (gamma, chi, V, rates) it was computed for.
         trim: (f64, f64, f64),
+        trimmed_for: [f64; 6],
     },
 }
+
+/// A reference's (gamma, chi, V, rates) within this of the last trimmed one reuses that trim
+/// (rad, m/s, rad/s, m/s^2: far below what moves the trim's thrust, bank and attack).
+const TRIM_REUSE_TOLERANCE: f64 = 1e-6;
 
 /// RK4 steps per control period of the quadrotor: its fastest closed-loop pole is -8 rad/s
 /// (`control::autopilot`), so h = period / 2 = 10 ms keeps h |lambda| = 0.08.
@@ -120,6 +126,7 @@ impl Vehicle {
     pub fn airship(law: AirshipRclf, x: AirshipState) -> Self {
         Vehicle::Airship {
             trim: (x[6], x[7], x[8]),
+            trimmed_for: [f64::NAN; 6],
             law,
             x,
             u: SVector::zeros(),
@@ -270,7 +277,13 @@ impl Vehicle {
                     *virtual_x = rk4_step_from(&g, t, virtual_x, &k1, dt);
                 }
             }
-            Vehicle::Airship { law, x, u, trim } => {
+            Vehicle::Airship {
+                law,
+                x,
+                u,
+                trim,
+                trimmed_for,
+            } => {
                 let reference = match command {
                     Command::Track(r) => *r,
                     Command::Hold { .. } => hold_as_reference(
@@ -282,8 +295,19 @@ impl Vehicle {
                 let rates =
                     Vector3::new(reference.rates[0], reference.rates[1], reference.rates[2]);
                 let calm = WindSample::calm();
-                if let Ok(t3) = law.model.trim_rates(s[3], s[4], s[5], &rates, &calm) {
-                    *trim = t3;
+                // The trim (a Newton solve) only when the reference's flight condition moved:
+                // on its spirals and lines it is constant. In calm air it does not depend on
+                // the heading (the model is invariant under rotation about the vertical).
+                let key = [s[3], 0.0, s[5], rates.x, rates.y, rates.z];
+                let moved = key
+                    .iter()
+                    .zip(trimmed_for.iter())
+                    .any(|(a, b)| !((a - b).abs() <= TRIM_REUSE_TOLERANCE));
+                if moved {
+                    if let Ok(t3) = law.model.trim_rates(s[3], s[4], s[5], &rates, &calm) {
+                        *trim = t3;
+                    }
+                    *trimmed_for = key;
                 }
                 let state = AirshipState::from([
                     s[0], s[1], s[2], s[3], s[4], s[5], trim.0, trim.1, trim.2,
