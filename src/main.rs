@@ -64,6 +64,17 @@ enum Command {
         #[arg(long)]
         ignore_capacity: bool,
     },
+    /// Rewrite missions in their canonical layout (comments kept; see docs/tooling.md).
+    Fmt {
+        /// The .mission files to format in place.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Write nothing; list the files that would change and exit 1 if there are any.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Run the language server on standard input and output (see docs/tooling.md).
+    Lsp,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -99,5 +110,7 @@ fn main() -> ExitCode {
             json,
             ignore_capacity,
         } => cli::route::route(&file, time_limit, iterations, seed, json, ignore_capacity),
+        Command::Fmt { files, check } => cli::fmt::fmt(&files, check),
+        Command::Lsp => cli::lsp::lsp(),
     }
 }

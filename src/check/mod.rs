@@ -7,6 +7,7 @@
 //! of them is an error.
 
 mod control;
+pub mod docs;
 mod environment;
 pub mod error;
 mod fields;

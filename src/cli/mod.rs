@@ -1,6 +1,8 @@
 //! The subcommands of the `missionc` binary, one file each. All I/O lives here.
 
 pub mod check;
+pub mod fmt;
+pub mod lsp;
 pub mod output;
 pub mod plan;
 pub mod route;

@@ -4,6 +4,8 @@ mod annotations;
 mod cli;
 mod diagnostics;
 mod examples;
+mod format;
+mod lsp;
 mod robustness;
 mod route;
 mod tracking;

@@ -1,0 +1,80 @@
+//! `missionc lsp`: the language server on stdio. lsp-server frames the JSON-RPC messages;
+//! `missionc::lsp::Session` answers them.
+
+use super::EXIT_USAGE;
+use lsp_server::{Connection, Message, Notification, Response, ResponseError};
+use missionc::lsp::{capabilities, Session};
+use std::process::ExitCode;
+
+pub fn lsp() -> ExitCode {
+    let (connection, io_threads) = Connection::stdio();
+    let served = serve(&connection);
+    // The writer thread ends once every sender is gone.
+    drop(connection);
+    let joined = io_threads.join();
+    match (served, joined) {
+        (Ok(()), Ok(())) => ExitCode::SUCCESS,
+        (Err(e), _) => {
+            eprintln!("error: missionc lsp: {e}");
+            ExitCode::from(EXIT_USAGE)
+        }
+        (_, Err(e)) => {
+            eprintln!("error: missionc lsp: {e}");
+            ExitCode::from(EXIT_USAGE)
+        }
+    }
+}
+
+fn serve(connection: &Connection) -> Result<(), String> {
+    let caps = serde_json::to_value(capabilities()).map_err(|e| e.to_string())?;
+    connection.initialize(caps).map_err(|e| e.to_string())?;
+    let mut session = Session::new();
+    for message in &connection.receiver {
+        match message {
+            Message::Request(request) => {
+                if connection
+                    .handle_shutdown(&request)
+                    .map_err(|e| e.to_string())?
+                {
+                    return Ok(());
+                }
+                let response = match session.request(&request.method, request.params) {
+                    Ok(result) => Response {
+                        id: request.id,
+                        result: Some(result),
+                        error: None,
+                    },
+                    Err(e) => Response {
+                        id: request.id,
+                        result: None,
+                        error: Some(ResponseError {
+                            code: e.code,
+                            message: e.message,
+                            data: None,
+                        }),
+                    },
+                };
+                send(connection, response.into())?;
+            }
+            Message::Notification(n) => {
+                if n.method == "exit" {
+                    return Err("exit before shutdown".to_string());
+                }
+                for published in session.notification(&n.method, n.params) {
+                    let params = serde_json::to_value(published).map_err(|e| e.to_string())?;
+                    let method = "textDocument/publishDiagnostics".to_string();
+                    send(connection, Notification { method, params }.into())?;
+                }
+            }
+            Message::Response(_) => {}
+        }
+    }
+    Ok(())
+}
+
+fn send(connection: &Connection, message: Message) -> Result<(), String> {
+    connection
+        .sender
+        .send(message)
+        .map_err(|e| format!("the client is gone: {e}"))
+}
