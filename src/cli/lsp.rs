@@ -1,10 +1,18 @@
 //! `missionc lsp`: the language server on stdio. lsp-server frames the JSON-RPC messages;
 //! `missionc::lsp::Session` answers them.
 
-use super::EXIT_USAGE;
+use super::{EXIT_ERRORS, EXIT_USAGE};
 use lsp_server::{Connection, Message, Notification, Response, ResponseError};
 use missionc::lsp::{capabilities, Session};
 use std::process::ExitCode;
+
+/// How the session ended.
+enum End {
+    /// `shutdown` then `exit`, or the client closed the connection.
+    Clean,
+    /// `exit` without `shutdown`: exit code 1, as the protocol asks.
+    ExitWithoutShutdown,
+}
 
 pub fn lsp() -> ExitCode {
     let (connection, io_threads) = Connection::stdio();
@@ -13,7 +21,8 @@ pub fn lsp() -> ExitCode {
     drop(connection);
     let joined = io_threads.join();
     match (served, joined) {
-        (Ok(()), Ok(())) => ExitCode::SUCCESS,
+        (Ok(End::Clean), Ok(())) => ExitCode::SUCCESS,
+        (Ok(End::ExitWithoutShutdown), _) => ExitCode::from(EXIT_ERRORS),
         (Err(e), _) => {
             eprintln!("error: missionc lsp: {e}");
             ExitCode::from(EXIT_USAGE)
@@ -25,7 +34,7 @@ pub fn lsp() -> ExitCode {
     }
 }
 
-fn serve(connection: &Connection) -> Result<(), String> {
+fn serve(connection: &Connection) -> Result<End, String> {
     let caps = serde_json::to_value(capabilities()).map_err(|e| e.to_string())?;
     connection.initialize(caps).map_err(|e| e.to_string())?;
     let mut session = Session::new();
@@ -36,7 +45,7 @@ fn serve(connection: &Connection) -> Result<(), String> {
                     .handle_shutdown(&request)
                     .map_err(|e| e.to_string())?
                 {
-                    return Ok(());
+                    return Ok(End::Clean);
                 }
                 let response = match session.request(&request.method, request.params) {
                     Ok(result) => Response {
@@ -58,7 +67,7 @@ fn serve(connection: &Connection) -> Result<(), String> {
             }
             Message::Notification(n) => {
                 if n.method == "exit" {
-                    return Err("exit before shutdown".to_string());
+                    return Ok(End::ExitWithoutShutdown);
                 }
                 for published in session.notification(&n.method, n.params) {
                     let params = serde_json::to_value(published).map_err(|e| e.to_string())?;
@@ -69,7 +78,7 @@ fn serve(connection: &Connection) -> Result<(), String> {
             Message::Response(_) => {}
         }
     }
-    Ok(())
+    Ok(End::Clean)
 }
 
 fn send(connection: &Connection, message: Message) -> Result<(), String> {

@@ -1,5 +1,6 @@
-//! `missionc::check_source` problems as LSP diagnostics: the same codes, messages and spans as
-//! `missionc check` (the first label is the range; the others are related information).
+//! `missionc::check_source` problems as LSP diagnostics: the same codes, messages, help and
+//! spans as `missionc check` (the first label is the range; the others are related
+//! information, with their label text).
 
 use super::position::LineIndex;
 use crate::diagnostic::Problem;
@@ -42,9 +43,6 @@ fn diagnostic(uri: &Uri, text: &str, index: &LineIndex, problem: &Problem) -> Di
         })
         .collect();
     let mut message = problem.to_string();
-    if let Some((_, Some(label))) = labels.first() {
-        message.push_str(&format!(" ({label})"));
-    }
     if let Some(help) = problem.help() {
         message.push_str(&format!("\nhelp: {help}"));
     }

@@ -239,3 +239,67 @@ fn fmt_rewrites_in_place_and_check_writes_nothing() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A small deterministic generator (xorshift64*), so failures reproduce.
+struct Rng(u64);
+
+impl Rng {
+    fn below(&mut self, n: usize) -> usize {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) % n.max(1) as u64) as usize
+    }
+}
+
+/// Layout-only edits: blanks, line breaks, `;`, comments.
+const LAYOUT: &[&str] = &[
+    " ",
+    "\t",
+    "\n",
+    "\n\n\n",
+    "\r\n",
+    ";",
+    " // c\n",
+    "\n  // own\n",
+];
+
+#[test]
+fn layout_mutations_of_the_examples_format_to_a_fixed_point_of_the_same_tree() {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut parsed = 0;
+    for path in example_files() {
+        let source = std::fs::read_to_string(&path).expect("readable");
+        for _ in 0..40 {
+            let mut text = source.clone();
+            for _ in 0..1 + rng.below(6) {
+                let mut at = rng.below(text.len() + 1);
+                while !text.is_char_boundary(at) {
+                    at -= 1;
+                }
+                text.insert_str(at, LAYOUT[rng.below(LAYOUT.len())]);
+            }
+            // The language server must answer anywhere in any text, parsing or not.
+            for _ in 0..5 {
+                let offset = rng.below(text.len() + 1);
+                let _ = missionc::lsp::hover::hover(&text, offset);
+                let _ = missionc::lsp::completion::complete(&text, offset);
+                let _ = missionc::lsp::definition::definition(&text, offset);
+            }
+            let Ok(tree) = missionc::syntax::parse(&text) else {
+                continue;
+            };
+            parsed += 1;
+            let once = formatted(&path, &text);
+            assert_eq!(formatted(&path, &once), once, "not a fixed point:\n{text}");
+            let again = missionc::syntax::parse(&once).expect("formatted text parses");
+            assert_eq!(
+                without_spans(&format!("{tree:?}")),
+                without_spans(&format!("{again:?}")),
+                "the tree changed:\n{text}"
+            );
+        }
+    }
+    // Most insertions land between tokens; enough of them must parse to test anything.
+    assert!(parsed > 50, "only {parsed} mutated texts parsed");
+}

@@ -61,6 +61,18 @@ impl Server {
         self.send(json!({"jsonrpc": "2.0", "method": method, "params": params}));
     }
 
+    /// How the server process ended, waiting at most [`TIMEOUT`].
+    fn exit_status(&mut self) -> std::process::ExitStatus {
+        let deadline = Instant::now() + TIMEOUT;
+        loop {
+            match self.child.try_wait().expect("waitable") {
+                Some(status) => return status,
+                None if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
+                None => panic!("the server did not exit"),
+            }
+        }
+    }
+
     /// The next message that `wanted` accepts (others are skipped).
     fn next(&self, wanted: impl Fn(&Value) -> bool) -> Value {
         let deadline = Instant::now() + TIMEOUT;
@@ -173,13 +185,24 @@ fn the_server_publishes_diagnostics_hovers_formats_and_shuts_down() {
     let shutdown = server.request(4, "shutdown", Value::Null);
     assert_eq!(shutdown, Value::Null);
     server.notify("exit", Value::Null);
-    let deadline = Instant::now() + TIMEOUT;
-    let status = loop {
-        match server.child.try_wait().expect("waitable") {
-            Some(status) => break status,
-            None if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
-            None => panic!("the server did not exit after shutdown and exit"),
-        }
-    };
+    let status = server.exit_status();
     assert!(status.success(), "{status}");
+}
+
+#[test]
+fn exit_without_shutdown_is_an_error_exit() {
+    let mut server = Server::start();
+    server.request(
+        1,
+        "initialize",
+        json!({"capabilities": {}, "processId": null}),
+    );
+    server.notify("initialized", json!({}));
+    // A request the server does not offer is refused, not fatal.
+    server.send(json!({"jsonrpc": "2.0", "id": 2, "method": "textDocument/rename", "params": {}}));
+    let refused = server.next(|m| m["id"] == 2);
+    assert_eq!(refused["error"]["code"], -32601, "{refused}");
+    server.notify("exit", Value::Null);
+    let status = server.exit_status();
+    assert_eq!(status.code(), Some(1));
 }
