@@ -1,6 +1,6 @@
 //! `cargo bench --bench format`: what editing a large mission costs. `missionc fmt` of a
-//! 10,000-point mission, and the language server's work on each change of it (diagnostics:
-//! parse, check, span conversion) and on a hover.
+//! 10,000-point mission, and the language server's work on each change of it (parse, check,
+//! diagnostics with their positions) and on a hover (on the document's tree).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::fmt::Write;
@@ -34,15 +34,17 @@ fn bench_format(c: &mut Criterion) {
         b.iter(|| missionc::format::format(black_box(&source)))
     });
     let uri: lsp_types::Uri = "file:///big.mission".parse().expect("a valid URI");
-    c.bench_function("lsp diagnostics on a change, 10k inspection points", |b| {
+    c.bench_function("lsp change with diagnostics, 10k inspection points", |b| {
         b.iter(|| {
-            let index = missionc::lsp::position::LineIndex::new(black_box(&formatted));
-            missionc::lsp::diagnostics::diagnostics(&uri, &formatted, &index)
+            let doc = missionc::lsp::store::Document::new(black_box(formatted.clone()), 2);
+            missionc::lsp::diagnostics::diagnostics(&uri, &doc.text, &doc.index, &doc.problems)
         })
     });
+    let doc = missionc::lsp::store::Document::new(formatted.clone(), 1);
+    let tree = doc.tree.as_ref().expect("parses");
     let offset = formatted.rfind("0.5 m/s").expect("a speed");
     c.bench_function("lsp hover, 10k inspection points", |b| {
-        b.iter(|| missionc::lsp::hover::hover(black_box(&formatted), offset))
+        b.iter(|| missionc::lsp::hover::hover(&doc.text, tree, black_box(offset)))
     });
 }
 

@@ -24,10 +24,9 @@ const CONFIGURATIONS: &[&str] = &[
     "operating_point",
 ];
 
-/// The span the definition of what is at `offset` starts at, if there is one.
-pub fn definition(text: &str, offset: usize) -> Option<Span> {
-    let file = crate::syntax::parse(text).ok()?;
-    let found = locate(&file, offset)?;
+/// The span of the definition of what is at `offset` of the parsed file, if there is one.
+pub fn definition(file: &File, offset: usize) -> Option<Span> {
+    let found = locate(file, offset)?;
     let stmt = found.statement();
     let head = stmt.head.as_str();
     let Target::Atom { atom, key } = found.target else {
@@ -36,7 +35,7 @@ pub fn definition(text: &str, offset: usize) -> Option<Span> {
     match atom {
         Atom::Str(s) if NAMED.contains(&head) => {
             let mut first = None;
-            visit(&file, &mut |st| {
+            visit(file, &mut |st| {
                 if first.is_none() && NAMED.contains(&st.head.as_str()) {
                     if let Some(Atom::Str(n)) = st.atoms.first() {
                         if n.value == s.value {
@@ -57,7 +56,7 @@ pub fn definition(text: &str, offset: usize) -> Option<Span> {
                 return None;
             }
             let mut limit = None;
-            visit(&file, &mut |st| {
+            visit(file, &mut |st| {
                 if st.head.as_str() == "limits" {
                     if let Some(block) = &st.block {
                         let f = block.statements.iter().find(|f| f.head.as_str() == field);
@@ -90,16 +89,20 @@ mod tests {
 
     const SRC: &str = "mission \"m\" {\n  limits {\n    speed 1 m/s .. 2 m/s\n  }\n  obstacles {\n    box \"P1\" (0, 0, 0) m .. (1, 1, 1) m\n  }\n  inspect \"P1\" at (5, 5, 5) m speed 1 m/s\n}\n";
 
+    fn tree() -> File {
+        crate::syntax::parse(SRC).expect("parses")
+    }
+
     fn target(needle: &str, nth: usize) -> Option<&'static str> {
         let offset = SRC.match_indices(needle).nth(nth).expect("in the text").0 + 1;
-        definition(SRC, offset).map(|s| &SRC[s.start..s.end])
+        definition(&tree(), offset).map(|s| &SRC[s.start..s.end])
     }
 
     #[test]
     fn a_duplicate_name_leads_to_its_first_declaration() {
         let first = SRC.find("\"P1\"").expect("in the text");
         let offset = SRC.rfind("\"P1\"").expect("in the text") + 1;
-        assert_eq!(definition(SRC, offset).map(|s| s.start), Some(first));
+        assert_eq!(definition(&tree(), offset).map(|s| s.start), Some(first));
     }
 
     #[test]

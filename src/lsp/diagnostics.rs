@@ -10,10 +10,14 @@ use lsp_types::{
 };
 use miette::{Diagnostic as _, Severity};
 
-/// Every problem of `text` (the document at `uri`), in source order.
-pub fn diagnostics(uri: &Uri, text: &str, index: &LineIndex) -> Vec<Diagnostic> {
-    crate::check_source(text)
-        .problems
+/// The problems of `text` (the document at `uri`, see `Document::problems`), in source order.
+pub fn diagnostics(
+    uri: &Uri,
+    text: &str,
+    index: &LineIndex,
+    problems: &[Problem],
+) -> Vec<Diagnostic> {
+    problems
         .iter()
         .map(|p| diagnostic(uri, text, index, p))
         .collect()
@@ -75,7 +79,7 @@ mod tests {
     fn a_unit_mismatch_is_reported_on_its_unit_with_its_code() {
         let text = "mission \"m\" {\n  limits {\n    speed 1 deg .. 2 m/s\n  }\n}\n";
         let index = LineIndex::new(text);
-        let found = diagnostics(&uri(), text, &index);
+        let found = diagnostics(&uri(), text, &index, &crate::check_source(text).problems);
         let mismatch = found
             .iter()
             .find(|d| d.code == Some(NumberOrString::String("mission::unit_mismatch".into())))
@@ -89,7 +93,8 @@ mod tests {
     #[test]
     fn a_syntax_error_is_one_diagnostic() {
         let text = "mission \"m\" {\n  base \"home\n}";
-        let found = diagnostics(&uri(), text, &LineIndex::new(text));
+        let problems = crate::check_source(text).problems;
+        let found = diagnostics(&uri(), text, &LineIndex::new(text), &problems);
         assert_eq!(found.len(), 1);
         assert_eq!(
             found[0].code,

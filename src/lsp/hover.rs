@@ -4,7 +4,7 @@
 use super::locate::{locate, Target};
 use crate::check::docs;
 use crate::span::Span;
-use crate::syntax::ast::{Atom, Number, Quantity, RangeEnd, UnitExpr, Vector};
+use crate::syntax::ast::{Atom, File, Number, Quantity, RangeEnd, UnitExpr, Vector};
 use crate::units::{self, Dim};
 
 /// Markdown to show for the offset, and the span it is about.
@@ -14,9 +14,9 @@ pub struct Hover {
     pub span: Span,
 }
 
-pub fn hover(text: &str, offset: usize) -> Option<Hover> {
-    let file = crate::syntax::parse(text).ok()?;
-    let found = locate(&file, offset)?;
+/// The hover at byte `offset` of `text`, parsed as `file`.
+pub fn hover(text: &str, file: &File, offset: usize) -> Option<Hover> {
+    let found = locate(file, offset)?;
     let stmt = found.statement();
     let head = stmt.head.as_str();
     match found.target {
@@ -141,7 +141,8 @@ mod tests {
 
     fn at(needle: &str) -> Hover {
         let offset = SRC.find(needle).expect("in the text") + 1;
-        hover(SRC, offset).unwrap_or_else(|| panic!("no hover on {needle}"))
+        let file = crate::syntax::parse(SRC).expect("parses");
+        hover(SRC, &file, offset).unwrap_or_else(|| panic!("no hover on {needle}"))
     }
 
     #[test]
@@ -184,6 +185,7 @@ mod tests {
     fn heads_and_keys_show_their_doc() {
         assert!(at("limits").markdown.contains("State and control limits"));
         assert!(at("heading").markdown.contains("normalised"));
-        assert!(hover(SRC, SRC.len()).is_none());
+        let file = crate::syntax::parse(SRC).expect("parses");
+        assert!(hover(SRC, &file, SRC.len()).is_none());
     }
 }

@@ -47,7 +47,7 @@ impl Session {
                 let at = &p.text_document_position_params;
                 to_value(
                     self.with_offset(&at.text_document.uri, at.position, |doc, offset| {
-                        hover::hover(&doc.text, offset).map(|h| Hover {
+                        hover::hover(&doc.text, doc.tree.as_ref()?, offset).map(|h| Hover {
                             contents: HoverContents::Markup(MarkupContent {
                                 kind: MarkupKind::Markdown,
                                 value: h.markdown,
@@ -72,8 +72,11 @@ impl Session {
             }
             DocumentSymbolRequest::METHOD => {
                 let p: lsp_types::DocumentSymbolParams = parse(params)?;
+                // None while the text has a syntax error.
                 let outline = self.documents.get(&p.text_document.uri).and_then(|doc| {
-                    symbols::symbols(&doc.text, &doc.index).map(DocumentSymbolResponse::Nested)
+                    let tree = doc.tree.as_ref()?;
+                    let outline = symbols::symbols(&doc.text, tree, &doc.index);
+                    Some(DocumentSymbolResponse::Nested(outline))
                 });
                 to_value(outline)
             }
@@ -82,7 +85,7 @@ impl Session {
                 let at = &p.text_document_position_params;
                 let uri = &at.text_document.uri;
                 to_value(self.with_offset(uri, at.position, |doc, offset| {
-                    definition::definition(&doc.text, offset).map(|span| {
+                    definition::definition(doc.tree.as_ref()?, offset).map(|span| {
                         GotoDefinitionResponse::Scalar(Location::new(
                             uri.clone(),
                             doc.index.range(&doc.text, span),
@@ -164,7 +167,7 @@ impl Session {
         let Some(doc) = self.documents.get(&uri) else {
             return Vec::new();
         };
-        let found = diagnostics::diagnostics(&uri, &doc.text, &doc.index);
+        let found = diagnostics::diagnostics(&uri, &doc.text, &doc.index, &doc.problems);
         vec![PublishDiagnosticsParams::new(uri, found, Some(doc.version))]
     }
 

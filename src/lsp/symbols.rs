@@ -2,18 +2,15 @@
 //! Venturi regions), obstacles, places, the track and its segments, and the settings blocks.
 
 use super::position::LineIndex;
-use crate::syntax::ast::{Atom, Statement};
+use crate::syntax::ast::{Atom, File, Statement};
 use lsp_types::{DocumentSymbol, SymbolKind};
 
-/// The outline of `text`, or none when it does not parse.
-pub fn symbols(text: &str, index: &LineIndex) -> Option<Vec<DocumentSymbol>> {
-    let file = crate::syntax::parse(text).ok()?;
-    Some(
-        file.statements
-            .iter()
-            .map(|s| symbol(text, index, s))
-            .collect(),
-    )
+/// The outline of `text`, parsed as `file`.
+pub fn symbols(text: &str, file: &File, index: &LineIndex) -> Vec<DocumentSymbol> {
+    file.statements
+        .iter()
+        .map(|s| symbol(text, index, s))
+        .collect()
 }
 
 /// Blocks whose statements are listed as children; the fields of the others are not items.
@@ -79,7 +76,8 @@ mod tests {
     #[test]
     fn the_outline_lists_items_with_their_names() {
         let text = "mission \"m\" {\n  vehicle \"q\" quadrotor {\n    mass 1 kg\n  }\n  wind {\n    gust \"G1\" (0, 1, 0) m/s at 1 s for 1 s\n  }\n  inspect \"P1\" at (0, 0, 0) m\n}\n";
-        let outline = symbols(text, &LineIndex::new(text)).expect("parses");
+        let file = crate::syntax::parse(text).expect("parses");
+        let outline = symbols(text, &file, &LineIndex::new(text));
         assert_eq!(outline.len(), 1);
         assert_eq!(outline[0].name, "m");
         let children = outline[0].children.as_ref().expect("items");
@@ -102,6 +100,5 @@ mod tests {
             gusts[0].selection_range.start,
             lsp_types::Position::new(5, 9)
         );
-        assert!(symbols("mission {", &LineIndex::new("mission {")).is_none());
     }
 }

@@ -280,13 +280,16 @@ fn layout_mutations_of_the_examples_format_to_a_fixed_point_of_the_same_tree() {
                 text.insert_str(at, LAYOUT[rng.below(LAYOUT.len())]);
             }
             // The language server must answer anywhere in any text, parsing or not.
+            let parse = missionc::syntax::parse(&text);
             for _ in 0..5 {
                 let offset = rng.below(text.len() + 1);
-                let _ = missionc::lsp::hover::hover(&text, offset);
                 let _ = missionc::lsp::completion::complete(&text, offset);
-                let _ = missionc::lsp::definition::definition(&text, offset);
+                if let Ok(tree) = &parse {
+                    let _ = missionc::lsp::hover::hover(&text, tree, offset);
+                    let _ = missionc::lsp::definition::definition(tree, offset);
+                }
             }
-            let Ok(tree) = missionc::syntax::parse(&text) else {
+            let Ok(tree) = parse else {
                 continue;
             };
             parsed += 1;

@@ -206,3 +206,12 @@ fn exit_without_shutdown_is_an_error_exit() {
     let status = server.exit_status();
     assert_eq!(status.code(), Some(1));
 }
+
+#[test]
+fn a_malformed_message_ends_the_server_with_an_error_not_a_hang() {
+    let mut server = Server::start();
+    write!(server.stdin, "Content-Length: 5\r\n\r\n{{bad}}").expect("written");
+    server.stdin.flush().expect("flushed");
+    let status = server.exit_status();
+    assert_eq!(status.code(), Some(2), "{status}");
+}
