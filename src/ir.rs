@@ -78,7 +78,17 @@ pub struct Vehicle {
     pub endurance_s: Option<f64>,
     /// Ground time between two tours (battery swap), default 0.
     pub turnaround_s: f64,
+    /// Flight time every tour keeps in reserve (below the endurance), default 0: the planner
+    /// fits tours within `endurance_s - reserve_s`, leaving room for the re-planning in flight.
+    pub reserve_s: f64,
     pub span: Span,
+}
+
+impl Vehicle {
+    /// The flight time a tour may take: the endurance less the reserve (`None`: unlimited).
+    pub fn tour_budget_s(&self) -> Option<f64> {
+        self.endurance_s.map(|e| e - self.reserve_s)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]

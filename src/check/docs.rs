@@ -28,6 +28,7 @@ const DOCS: &[(&str, &str, &str)] = &[
     ("vehicle", "quadrotor", "A quadrotor: 12-state rigid body flown by the autopilot on the kinematic reference."),
     ("vehicle", "airship", "An airship: the augmented 9-state model (thesis 4.39-4.48)."),
     ("vehicle", "endurance", "Maximum flight time of one tour (one battery), a duration > 0."),
+    ("vehicle", "reserve", "Flight time kept in reserve on every tour: the planner fits tours in endurance minus reserve, a duration >= 0 below the endurance; default 0 s."),
     ("vehicle", "turnaround", "Ground time at the base between two tours (battery swap), a duration >= 0; default 0 s."),
     ("vehicle", "mass", "Vehicle mass m, > 0."),
     ("vehicle", "inertia", "Principal moments of inertia about body x, y, z (kg*m^2), each > 0."),

@@ -373,6 +373,20 @@ pub enum CheckError {
         help: String,
     },
 
+    #[error("the reserve of {reserve_s} s leaves no flight time out of the endurance of {endurance_s} s")]
+    #[diagnostic(
+        code(mission::reserve_exceeds_endurance),
+        help("the reserve is kept on every tour: make it shorter than the endurance")
+    )]
+    ReserveExceedsEndurance {
+        reserve_s: String,
+        endurance_s: String,
+        #[label("reserve")]
+        span: Span,
+        #[label("endurance")]
+        endurance_span: Span,
+    },
+
     #[error("wind segments are out of time order: {from_s} s comes after {previous_s} s")]
     #[diagnostic(
         code(mission::wind_out_of_order),

@@ -478,7 +478,21 @@ fn clear_of_obstacles(r: &mut Reader<'_>, parts: &Parts) {
 /// max(d / (V_max + W_max), |dz| / (V_max sin(gamma_max) + W_max)), where W_max is the
 /// strongest forecast wind times the largest Venturi factor (wind can only help up to that).
 fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limits) {
-    let (Some(endurance), Some(Some(base))) = (vehicle.endurance_s, &parts.base) else {
+    let Some(endurance) = vehicle.endurance_s else {
+        return;
+    };
+    if vehicle.reserve_s >= endurance {
+        r.sink.push(CheckError::ReserveExceedsEndurance {
+            reserve_s: fmt_num(vehicle.reserve_s),
+            endurance_s: fmt_num(endurance),
+            span: parts.vehicle_spans.reserve.unwrap_or(vehicle.span),
+            endurance_span: parts.vehicle_spans.endurance.unwrap_or(vehicle.span),
+        });
+        return;
+    }
+    // Every tour keeps the reserve.
+    let endurance = endurance - vehicle.reserve_s;
+    let Some(Some(base)) = &parts.base else {
         return;
     };
     let (factor, _) = max_factor(&parts.wind);
@@ -502,7 +516,15 @@ fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limi
             r.sink.push(CheckError::UnreachablePoint {
                 point: p.name.clone(),
                 bound_s: fmt_num(bound),
-                endurance_s: fmt_num(endurance),
+                endurance_s: if vehicle.reserve_s > 0.0 {
+                    format!(
+                        "{} (less the reserve of {} s)",
+                        fmt_num(endurance + vehicle.reserve_s),
+                        fmt_num(vehicle.reserve_s)
+                    )
+                } else {
+                    fmt_num(endurance)
+                },
                 span: p.span,
                 endurance_span: parts.vehicle_spans.endurance.unwrap_or(vehicle.span),
                 help:

@@ -22,13 +22,14 @@ pub const ORIGIN_KEYS: &[&str] = &["lat", "lon", "alt"];
 
 pub const VEHICLE_KINDS: &[&str] = &["point_mass", "quadrotor", "airship"];
 
-pub const POINT_MASS_FIELDS: &[&str] = &["endurance", "turnaround"];
+pub const POINT_MASS_FIELDS: &[&str] = &["endurance", "reserve", "turnaround"];
 pub const QUADROTOR_FIELDS: &[&str] = &[
     "mass",
     "inertia",
     "arm",
     "thrust",
     "endurance",
+    "reserve",
     "turnaround",
 ];
 pub const AIRSHIP_FIELDS: &[&str] = &[
@@ -44,6 +45,7 @@ pub const AIRSHIP_FIELDS: &[&str] = &[
     "attack",
     "attack_rate",
     "endurance",
+    "reserve",
     "turnaround",
 ];
 

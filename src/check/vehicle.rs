@@ -16,6 +16,7 @@ use std::collections::HashMap;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct VehicleSpans {
     pub endurance: Option<Span>,
+    pub reserve: Option<Span>,
     pub thrust: Option<Span>,
 }
 
@@ -88,6 +89,7 @@ pub fn vehicle(r: &mut Reader<'_>, stmt: &Statement) -> (Option<Vehicle>, Vehicl
     };
     let endurance = b.optional(r, "endurance", Dim::TIME, Sign::Positive);
     let turnaround = b.optional(r, "turnaround", Dim::TIME, Sign::NonNegative);
+    let reserve = b.optional(r, "reserve", Dim::TIME, Sign::NonNegative);
     if kind != "point_mass" {
         b.atom(r, "endurance");
     }
@@ -139,6 +141,7 @@ pub fn vehicle(r: &mut Reader<'_>, stmt: &Statement) -> (Option<Vehicle>, Vehicl
     };
     let spans = VehicleSpans {
         endurance: b.map.get("endurance").map(|a| a.span()),
+        reserve: b.map.get("reserve").map(|a| a.span()),
         thrust: b.map.get("thrust").map(|a| a.span()),
     };
     match (kind, name) {
@@ -148,6 +151,7 @@ pub fn vehicle(r: &mut Reader<'_>, stmt: &Statement) -> (Option<Vehicle>, Vehicl
                 kind,
                 endurance_s: endurance,
                 turnaround_s: turnaround.unwrap_or(0.0),
+                reserve_s: reserve.unwrap_or(0.0),
                 span: stmt.span,
             }),
             spans,

@@ -41,7 +41,7 @@ pub fn inspection_tours(
     let times = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, 0.0);
     isolated_points(nodes, &times)?;
     let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
-    let endurance = mission.vehicle.endurance_s.unwrap_or(f64::INFINITY);
+    let endurance = mission.vehicle.tour_budget_s().unwrap_or(f64::INFINITY);
     let mut round = 1;
     loop {
         let routes = route_points(mission, nodes, &travel)?;
@@ -105,7 +105,7 @@ fn route_points(
     nodes: &[PlanNode],
     travel: &[Vec<Option<f64>>],
 ) -> Result<Vec<Vec<usize>>, PlanError> {
-    let endurance = mission.vehicle.endurance_s;
+    let endurance = mission.vehicle.tour_budget_s();
     // Forbidden arcs: dearer than the endurance and than any tour of known arcs (whose travel
     // is at most the sum of every known entry), so the router never keeps one.
     let known: f64 = travel.iter().flatten().flatten().sum();

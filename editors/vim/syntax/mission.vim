@@ -24,7 +24,7 @@ syn keyword missionItem base box clearance control cylinder gust initial inspect
 syn keyword missionField M Q R_scale accel added_mass_coefficients alt arm arrival_tolerance
       \ at attack attack_rate bank bank_rate center climb_rate drag_coefficient dwell endurance
       \ factor for from heading height in inertia intervals lat lift_coefficient lon mass
-      \ operating_point path_angle period position_tolerance radius routing_time seed speed
+      \ operating_point path_angle period position_tolerance radius reserve routing_time seed speed
       \ thrust thrust_rate trajectory turn_rate turnaround volume
 syn keyword missionVehicle airship point_mass quadrotor
 syn keyword missionController rclf
