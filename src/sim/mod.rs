@@ -8,6 +8,7 @@
 
 pub mod flight;
 pub mod integrate;
+pub mod plot;
 pub mod report;
 
 use crate::model::{Dynamics, WindSample};

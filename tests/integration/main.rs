@@ -4,6 +4,7 @@ mod annotations;
 mod cli;
 mod diagnostics;
 mod examples;
+mod plots;
 mod robustness;
 mod route;
 mod tracking;
