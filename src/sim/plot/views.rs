@@ -255,9 +255,10 @@ fn frame<'a, 'b>(
     builder
 }
 
-/// Plotters' 3D chart has its vertical axis second: our (x, y, z) is drawn at (x, z, y).
+/// Plotters' 3D chart has its vertical axis second: our (x, y, z) is drawn at (y, z, x), a
+/// cyclic permutation, so that the view stays right-handed (swapping two axes would mirror it).
 fn up(p: &Vector3<f64>) -> (f64, f64, f64) {
-    (p.x, p.z, p.y)
+    (p.y, p.z, p.x)
 }
 
 pub(super) fn three_d(scene: &Scene, svg: &mut String) -> Drawn {
@@ -267,9 +268,9 @@ pub(super) fn three_d(scene: &Scene, svg: &mut String) -> Drawn {
     root.fill(&WHITE)?;
     let area = root.titled("3D view: flown and reference paths", (FONT, 20))?;
     let mut chart = ChartBuilder::on(&area).margin(20).build_cartesian_3d(
-        ex.range(),
-        ez.range(),
         ey.range(),
+        ez.range(),
+        ex.range(),
     )?;
     chart.with_projection(|mut p| {
         p.yaw = 0.6;
@@ -283,14 +284,16 @@ pub(super) fn three_d(scene: &Scene, svg: &mut String) -> Drawn {
         .light_grid_style(RGBColor(235, 235, 235))
         .max_light_lines(4)
         .draw()?;
-    // Axis titles at the far end of each axis.
+    // Axis titles beside the edges plotters ticks at this yaw: east along the edge at the
+    // largest north, north along the one at the largest east, up on the vertical at both.
     let axis_font = (FONT, 15).into_font();
-    for (text, at) in [
-        ("x (m, east)", (ex.hi, ez.lo, ey.lo)),
-        ("y (m, north)", (ex.lo, ez.lo, ey.hi)),
-        ("z (m, up)", (ex.lo, ez.hi, ey.lo)),
+    let mid = |e: Extent| 0.5 * (e.lo + e.hi);
+    for (text, at, offset) in [
+        ("x (m, east)", (ey.hi, ez.lo, mid(ex)), (30, 30)),
+        ("y (m, north)", (mid(ey), ez.lo, ex.hi), (-110, 30)),
+        ("z (m, up)", (ey.lo, ez.hi, ex.hi), (-30, -30)),
     ] {
-        chart.draw_series([Text::new(text, at, axis_font.clone())])?;
+        chart.draw_series([EmptyElement::at(at) + Text::new(text, offset, axis_font.clone())])?;
     }
     let grey = RGBColor(90, 90, 90);
     for o in &scene.mission.obstacles.items {
