@@ -184,6 +184,30 @@ impl Extent {
     }
 }
 
+/// The chart corner where the legend hides the fewest of `points`: the one whose quarter-size
+/// box (a third of each axis) holds the fewest; upper right on ties.
+fn quiet_corner(
+    points: impl IntoIterator<Item = (f64, f64)>,
+    x: Extent,
+    y: Extent,
+) -> plotters::chart::SeriesLabelPosition {
+    use plotters::chart::SeriesLabelPosition::{LowerLeft, LowerRight, UpperLeft, UpperRight};
+    let corners = [UpperRight, UpperLeft, LowerRight, LowerLeft];
+    let mut counts = [0usize; 4];
+    for (a, b) in points {
+        let (u, v) = ((a - x.lo) / x.span(), (b - y.lo) / y.span());
+        let (left, right, low, high) = (u < 1.0 / 3.0, u > 2.0 / 3.0, v < 1.0 / 3.0, v > 2.0 / 3.0);
+        for (k, inside) in [high && right, high && left, low && right, low && left]
+            .into_iter()
+            .enumerate()
+        {
+            counts[k] += usize::from(inside);
+        }
+    }
+    let best = (0..4).min_by_key(|&k| counts[k]).unwrap_or(0);
+    corners[best].clone()
+}
+
 /// Maximal runs of consecutive indices of `0..n` on which `keep` holds and `key` is constant.
 fn runs<K: PartialEq>(
     n: usize,

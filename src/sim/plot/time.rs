@@ -4,8 +4,8 @@
 //! `errors.svg` (the distance to the reference, with the spatial threshold delta_min).
 
 use super::{
-    runs, tour_colour, unwrapped_deg, update_colour, update_kinds, update_name, Drawn, Extent,
-    Scene, FONT, REFERENCE, REFERENCE_OPACITY,
+    quiet_corner, runs, tour_colour, unwrapped_deg, update_colour, update_kinds, update_name,
+    Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY,
 };
 use crate::ir::VehicleKind;
 use crate::sim::report::RecordSample;
@@ -200,7 +200,8 @@ pub(super) fn errors(scene: &Scene, svg: &mut String) -> Drawn {
 /// lines in every panel.
 fn stacked(scene: &Scene, title: &str, panels: &[Panel], updates: bool, svg: &mut String) -> Drawn {
     let samples = &scene.flight.record.samples;
-    let height = PANEL_PX * panels.len() as u32 + 40;
+    // A lone panel (the error) gets more height than a stacked one.
+    let height = (PANEL_PX * panels.len() as u32).max(400) + 40;
     let root = SVGBackend::with_string(svg, (WIDTH_PX, height)).into_drawing_area();
     root.fill(&WHITE)?;
     let area = root.titled(title, (FONT, 20))?;
@@ -278,9 +279,10 @@ fn stacked(scene: &Scene, title: &str, panels: &[Panel], updates: bool, svg: &mu
         }
         // One legend, on the first panel: the others draw the same kinds of line.
         if index == 0 && panel.series.iter().any(|s| s.label.is_some()) {
+            let drawn = panel.series.iter().flat_map(|s| s.points.iter().copied());
             chart
                 .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
+                .position(quiet_corner(drawn, t, y))
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(120, 120, 120))
                 .label_font((FONT, 12))

@@ -3,8 +3,8 @@
 //! and as their projection on the x-z plane from the side.
 
 use super::{
-    finite, flown_at, runs, tour_colour, update_colour, update_kinds, update_name, Drawn, Extent,
-    Scene, FONT, REFERENCE, REFERENCE_OPACITY,
+    finite, flown_at, quiet_corner, runs, tour_colour, update_colour, update_kinds, update_name,
+    Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY,
 };
 use crate::ir::Shape;
 use crate::plan::compile::NodeRole;
@@ -230,10 +230,26 @@ fn planar(scene: &Scene, view: &View, svg: &mut String) -> Drawn {
             + marker
             + Text::new(n.name.clone(), (7, -16), (FONT, 13))])?;
     }
-    if !labelled.is_empty() || !s.is_empty() {
+    if !s.is_empty() {
+        let mut drawn: Vec<(f64, f64)> = s
+            .iter()
+            .flat_map(|x| {
+                [
+                    (x.position_m[a], x.position_m[b]),
+                    (x.reference_m[a], x.reference_m[b]),
+                ]
+            })
+            .collect();
+        drawn.extend(
+            scene
+                .plan
+                .nodes
+                .iter()
+                .map(|n| (n.config.position_m[a], n.config.position_m[b])),
+        );
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(quiet_corner(drawn, ea, eb))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(120, 120, 120))
             .label_font((FONT, 13))
