@@ -47,6 +47,9 @@ pub enum PlotError {
 /// What a drawing function returns: plotters' errors, boxed (each is generic in the backend).
 type Drawn = Result<(), Box<dyn std::error::Error>>;
 
+/// A figure's drawing function: the scene into an SVG string.
+type Draw = fn(&Scene, &mut String) -> Drawn;
+
 /// Every figure of a flown mission, in a fixed order: `3d.svg`, `xy.svg`, `xz.svg`,
 /// `angles.svg`, `controls.svg`, `errors.svg`. An empty record gives empty (but well-formed)
 /// charts.
@@ -56,7 +59,7 @@ pub fn figures(mission: &Mission, plan: &Plan, flight: &Flight) -> Result<Vec<Fi
         plan,
         flight,
     };
-    let drawers: [(&str, fn(&Scene, &mut String) -> Drawn); 6] = [
+    let drawers: [(&str, Draw); 6] = [
         ("3d.svg", views::three_d),
         ("xy.svg", views::xy),
         ("xz.svg", views::xz),

@@ -14,6 +14,9 @@ use plotters::prelude::*;
 const WIDTH_PX: u32 = 1000;
 const PANEL_PX: u32 = 260;
 
+/// A unit conversion of a plotted value.
+type Convert = fn(f64) -> f64;
+
 /// One polyline of a panel.
 struct Series {
     label: Option<String>,
@@ -143,7 +146,7 @@ pub(super) fn controls(scene: &Scene, svg: &mut String) -> Drawn {
     let s = &scene.flight.record.samples;
     let deg = f64::to_degrees;
     let id = |v: f64| v;
-    let axes: [(&str, fn(f64) -> f64); 3] = match scene.mission.vehicle.kind {
+    let axes: [(&str, Convert); 3] = match scene.mission.vehicle.kind {
         VehicleKind::Airship(_) => [
             ("thrust rate T' (N/s)", id),
             ("bank rate sigma' (deg/s)", deg),
