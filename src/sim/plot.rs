@@ -12,6 +12,7 @@
 //! reference in thin translucent black; the reference (and the error) is not drawn while the
 //! vehicle dwells (the record holds no reference then); non-finite values are left out.
 
+mod three_d;
 mod time;
 mod views;
 
@@ -60,7 +61,7 @@ pub fn figures(mission: &Mission, plan: &Plan, flight: &Flight) -> Result<Vec<Fi
         flight,
     };
     let drawers: [(&str, Draw); 6] = [
-        ("3d.svg", views::three_d),
+        ("3d.svg", three_d::three_d),
         ("xy.svg", views::xy),
         ("xz.svg", views::xz),
         ("angles.svg", time::angles),
