@@ -9,6 +9,7 @@
 pub mod flight;
 pub mod integrate;
 pub mod monte_carlo;
+pub mod plot;
 pub mod report;
 
 use crate::model::{Dynamics, WindSample};

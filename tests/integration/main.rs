@@ -6,6 +6,7 @@ mod diagnostics;
 mod examples;
 mod format;
 mod lsp;
+mod plots;
 mod robustness;
 mod route;
 mod sim;
