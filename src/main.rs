@@ -58,6 +58,10 @@ enum Command {
         /// Seed of the Monte Carlo gusts.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Write SVG figures of the flight into this directory (3d, xy, xz, angles, controls,
+        /// errors).
+        #[arg(long, value_name = "DIR")]
+        plot: Option<PathBuf>,
     },
     /// Solve a routing instance in VRPLIB format (see docs/routing.md).
     Route {
@@ -122,11 +126,13 @@ fn main() -> ExitCode {
             json,
             monte_carlo,
             seed,
+            plot,
         } => cli::sim::sim(&cli::sim::SimArgs {
             file: &file,
             json,
             monte_carlo,
             seed,
+            plot: plot.as_deref(),
         }),
         Command::Route {
             file,

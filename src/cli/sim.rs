@@ -1,6 +1,6 @@
 //! `missionc sim`: check, plan (or read a plan), fly it with supervision, report.
 
-use super::{color, EXIT_ERRORS, EXIT_USAGE};
+use super::{color, output::write_atomic, EXIT_ERRORS, EXIT_USAGE};
 use missionc::diagnostic::{render, render_diagnostic};
 use missionc::sim::flight::{fly, Flight};
 use missionc::sim::report::{PointOutcome, Report};
@@ -14,6 +14,7 @@ pub struct SimArgs<'a> {
     pub json: bool,
     pub monte_carlo: Option<usize>,
     pub seed: u64,
+    pub plot: Option<&'a Path>,
 }
 
 pub fn sim(args: &SimArgs) -> ExitCode {
@@ -51,6 +52,26 @@ pub fn sim(args: &SimArgs) -> ExitCode {
             return ExitCode::from(EXIT_ERRORS);
         }
     };
+    if let Some(dir) = args.plot {
+        let figures = match missionc::sim::plot::figures(&mission, &plan, &flight) {
+            Ok(f) => f,
+            Err(e) => {
+                eprint!("{}", render_diagnostic(&name, &source, e, color()));
+                return ExitCode::from(EXIT_ERRORS);
+            }
+        };
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            eprintln!("error: cannot create {}: {e}", dir.display());
+            return ExitCode::from(EXIT_USAGE);
+        }
+        for f in &figures {
+            let path = dir.join(&f.file_name);
+            if let Err(e) = write_atomic(&path, f.svg.as_bytes()) {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return ExitCode::from(EXIT_USAGE);
+            }
+        }
+    }
     let mut stdout = std::io::stdout().lock();
     if args.json {
         if !flight.report.is_finite() {
