@@ -32,12 +32,13 @@ enum Command {
         #[arg(long)]
         deny_warnings: bool,
     },
-    /// Compile a mission into its reference plan with controller gains (JSON).
+    /// Compile a mission into its reference plan with controller gains (JSON, QGroundControl,
+    /// GeoJSON or CSV).
     Plan {
         /// The .mission file.
         file: PathBuf,
         /// Write the plan here (atomically: a temporary file renamed into place) instead of
-        /// standard output.
+        /// standard output; `--format qgc` with several tours writes OUT-tour1.plan, ...
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Output format.
@@ -70,6 +71,12 @@ enum Command {
 enum PlanFormat {
     /// The `missionc.plan/1` document (docs/plan-format.md).
     Json,
+    /// QGroundControl .plan files, one per tour (needs `origin`; several tours need -o).
+    Qgc,
+    /// A GeoJSON feature collection of the nodes and legs (needs `origin`).
+    Geojson,
+    /// The samples, one row each.
+    Csv,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]

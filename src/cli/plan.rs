@@ -1,16 +1,22 @@
-//! `missionc plan`: check, compile, emit, write (atomically when to a file).
+//! `missionc plan`: check, compile (with a progress bar on a terminal), emit, write
+//! (atomically when to files).
 
-use super::{color, output::write_atomic, EXIT_ERRORS, EXIT_USAGE};
+use super::{color, output::write_atomic_all, EXIT_ERRORS, EXIT_USAGE};
 use crate::PlanFormat;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use missionc::diagnostic::{render, render_diagnostic};
-use std::io::Write;
+use missionc::emit::Format;
+use missionc::plan::{Progress, Stage};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::mpsc;
+use std::time::Duration;
 
-pub fn plan(
-    file: &std::path::Path,
-    output: Option<&std::path::Path>,
-    format: PlanFormat,
-) -> ExitCode {
+/// A run shorter than this shows no progress bar.
+const PROGRESS_DELAY: Duration = Duration::from_millis(500);
+
+pub fn plan(file: &Path, output: Option<&Path>, format: PlanFormat) -> ExitCode {
     let name = file.display().to_string();
     let source = match std::fs::read_to_string(file) {
         Ok(s) => s,
@@ -27,17 +33,21 @@ pub fn plan(
     let Some(mission) = outcome.mission.filter(|_| !has_errors) else {
         return ExitCode::from(EXIT_ERRORS);
     };
-    let compiled = match missionc::plan::compile(&mission) {
-        Ok(p) => p,
-        Err(e) => {
-            eprint!("{}", render_diagnostic(&name, &source, e, color()));
-            return ExitCode::from(EXIT_ERRORS);
-        }
+    let compiled =
+        match with_progress_bar(|report| missionc::plan::compile_with_progress(&mission, report)) {
+            Ok(p) => p,
+            Err(e) => {
+                eprint!("{}", render_diagnostic(&name, &source, e, color()));
+                return ExitCode::from(EXIT_ERRORS);
+            }
+        };
+    let format = match format {
+        PlanFormat::Json => Format::Json,
+        PlanFormat::Qgc => Format::Qgc,
+        PlanFormat::Geojson => Format::GeoJson,
+        PlanFormat::Csv => Format::Csv,
     };
-    let text = match format {
-        PlanFormat::Json => missionc::emit::plan_json(&compiled),
-    };
-    let text = match text {
+    let texts = match missionc::emit::emit(&compiled, &mission, format) {
         Ok(t) => t,
         Err(e) => {
             eprint!("{}", render_diagnostic(&name, &source, e, color()));
@@ -46,17 +56,109 @@ pub fn plan(
     };
     match output {
         None => {
+            let [text] = texts.as_slice() else {
+                eprintln!(
+                    "error: the plan has {} tours, one QGroundControl file each: give `-o OUT` (writes OUT-tour1.plan, ...)",
+                    texts.len()
+                );
+                return ExitCode::from(EXIT_USAGE);
+            };
             let mut stdout = std::io::stdout().lock();
             if stdout.write_all(text.as_bytes()).is_err() {
                 return ExitCode::from(EXIT_USAGE);
             }
         }
         Some(path) => {
-            if let Err(e) = write_atomic(path, text.as_bytes()) {
-                eprintln!("error: cannot write {}: {e}", path.display());
+            let paths = output_paths(path, texts.len());
+            let files: Vec<(&Path, &[u8])> = paths
+                .iter()
+                .map(PathBuf::as_path)
+                .zip(texts.iter().map(|t| t.as_bytes()))
+                .collect();
+            if let Err((p, e)) = write_atomic_all(&files) {
+                eprintln!("error: cannot write {}: {e}", p.display());
                 return ExitCode::from(EXIT_USAGE);
             }
         }
     }
     ExitCode::SUCCESS
+}
+
+/// One file: OUT itself. Several (QGroundControl, one per tour): OUT's stem, `-tour<k>`
+/// (1-based), OUT's extension or `.plan`: `-o flight.plan` gives `flight-tour1.plan`, ...
+pub fn output_paths(out: &Path, count: usize) -> Vec<PathBuf> {
+    if count == 1 {
+        return vec![out.to_path_buf()];
+    }
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "plan".into());
+    let ext = out
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "plan".into());
+    (1..=count)
+        .map(|k| out.with_file_name(format!("{stem}-tour{k}.{ext}")))
+        .collect()
+}
+
+/// Runs `work` with a progress bar on stderr, drawn only when stderr is a terminal and the
+/// work takes longer than [`PROGRESS_DELAY`]; the bar is cleared when it ends.
+fn with_progress_bar<T>(work: impl FnOnce(&dyn Fn(Progress)) -> T) -> T {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+    if let Ok(style) =
+        ProgressStyle::with_template("{spinner} {msg:<24} [{bar:30}] {pos}/{len} {elapsed}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    let (done, wait) = mpsc::channel::<()>();
+    let timer = (std::io::stderr().is_terminal()).then(|| {
+        let shown = bar.clone();
+        std::thread::spawn(move || {
+            if wait.recv_timeout(PROGRESS_DELAY) == Err(mpsc::RecvTimeoutError::Timeout) {
+                shown.set_draw_target(ProgressDrawTarget::stderr());
+                shown.enable_steady_tick(Duration::from_millis(100));
+            }
+        })
+    });
+    let result = work(&|p: Progress| {
+        bar.set_message(match p.stage {
+            Stage::Matrix => "travel-time matrix",
+            Stage::Routing => "routing",
+            Stage::Legs => "legs",
+        });
+        bar.set_length(p.total as u64);
+        bar.set_position(p.done as u64);
+    });
+    drop(done);
+    if let Some(t) = timer {
+        let _ = t.join();
+    }
+    bar.finish_and_clear();
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_file_is_out_several_are_numbered_tours() {
+        assert_eq!(
+            output_paths(Path::new("out/flight.plan"), 1),
+            vec![PathBuf::from("out/flight.plan")]
+        );
+        assert_eq!(
+            output_paths(Path::new("out/flight.plan"), 2),
+            vec![
+                PathBuf::from("out/flight-tour1.plan"),
+                PathBuf::from("out/flight-tour2.plan")
+            ]
+        );
+        assert_eq!(
+            output_paths(Path::new("flight"), 2)[1],
+            PathBuf::from("flight-tour2.plan")
+        );
+    }
 }

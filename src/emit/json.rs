@@ -1,20 +1,23 @@
 //! The `missionc.plan/1` document: field names, SI units and radians as in
-//! `docs/plan-format.md`. The types here borrow from the [`Plan`]; only this module knows the
-//! JSON layout.
+//! `docs/plan-format.md`. The types here are the document: they are serialised to write a plan,
+//! deserialised to read one back (`emit::read`), and their JSON Schema is generated from them
+//! (`emit::schema`, committed as `schema/plan.schema.json`). Only this module knows the layout.
 
 use super::EmitError;
 use crate::ir::{TrajectoryMethod, VehicleKind};
 use crate::plan::compile::{NodeRole, Plan};
 use crate::plan::{Sample, Trajectory};
 use nalgebra::DMatrix;
+use schemars::JsonSchema;
 use serde::ser::Error as _;
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Serialize, Serializer};
 
 /// The schema identifier written in every plan.
 pub const SCHEMA: &str = "missionc.plan/1";
 
-/// A number that refuses to be serialised unless finite.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A number that refuses to be serialised unless finite. (Reading needs no such guard: JSON
+/// has no NaN or infinity, and serde_json refuses a literal that overflows `f64`.)
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, JsonSchema)]
 pub struct Real(pub f64);
 
 impl Serialize for Real {
@@ -27,107 +30,169 @@ impl Serialize for Real {
     }
 }
 
-const NON_FINITE: &str = "non-finite number";
+pub(crate) const NON_FINITE: &str = "non-finite number";
 
-fn rows(m: &DMatrix<f64>) -> Vec<Vec<Real>> {
+/// A matrix as its rows.
+pub type Rows = Vec<Vec<Real>>;
+
+fn rows(m: &DMatrix<f64>) -> Rows {
     m.row_iter()
         .map(|r| r.iter().copied().map(Real).collect())
         .collect()
 }
 
-#[derive(Serialize)]
-struct Document<'a> {
-    schema: &'static str,
-    mission: &'a str,
-    vehicle: Vehicle<'a>,
-    nodes: Vec<Node<'a>>,
-    /// `null` where no trajectory connects the pair (a forbidden arc).
-    travel_time_s: Vec<Vec<Option<Real>>>,
-    tours: Vec<Tour<'a>>,
-    #[serde(skip_serializing_if = "Option::is_none", serialize_with = "present")]
-    reference: Option<Reference>,
-    total_flight_time_s: Real,
-    controller: Controller,
-    supervision: Supervision,
+/// A compiled plan (`docs/plan-format.md`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+#[schemars(title = "missionc.plan/1")]
+pub struct Document {
+    /// Always `missionc.plan/1`.
+    #[schemars(extend("const" = "missionc.plan/1"))]
+    pub schema: String,
+    /// The mission's name.
+    pub mission: String,
+    pub vehicle: Vehicle,
+    /// The base first, then the mission's points as written.
+    pub nodes: Vec<Node>,
+    /// Rows = from, columns = to, in `nodes` order; `null` where no trajectory connects the
+    /// pair (a forbidden arc).
+    pub travel_time_s: Vec<Vec<Option<Real>>>,
+    /// Empty for a track mission.
+    pub tours: Vec<Tour>,
+    /// A track mission's reference (absent otherwise).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "present"
+    )]
+    pub reference: Option<Reference>,
+    pub total_flight_time_s: Real,
+    pub controller: Controller,
+    pub supervision: Supervision,
 }
 
-#[derive(Serialize)]
-struct Vehicle<'a> {
-    name: &'a str,
-    kind: &'static str,
-    endurance_s: Option<Real>,
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum VehicleKindTag {
+    PointMass,
+    Quadrotor,
+    Airship,
 }
 
-#[derive(Serialize)]
-struct Node<'a> {
-    name: &'a str,
-    kind: &'static str,
-    position_m: [Real; 3],
-    path_angle_rad: Real,
-    heading_rad: Real,
-    speed_mps: Real,
-    dwell_s: Real,
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    pub name: String,
+    pub kind: VehicleKindTag,
+    /// `null` when the mission gives none.
+    pub endurance_s: Option<Real>,
 }
 
-#[derive(Serialize)]
-struct Tour<'a> {
-    nodes: Vec<&'a str>,
-    flight_time_s: Real,
-    legs: Vec<Leg<'a>>,
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeKind {
+    Base,
+    Inspect,
+    Waypoint,
 }
 
-#[derive(Serialize)]
-struct Leg<'a> {
-    from: &'a str,
-    to: &'a str,
-    start_s: Real,
-    duration_s: Real,
-    method: &'static str,
-    samples: Vec<JsonSample>,
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Node {
+    pub name: String,
+    pub kind: NodeKind,
+    pub position_m: [Real; 3],
+    pub path_angle_rad: Real,
+    pub heading_rad: Real,
+    pub speed_mps: Real,
+    pub dwell_s: Real,
 }
 
-#[derive(Serialize)]
-struct Reference {
-    duration_s: Real,
-    samples: Vec<JsonSample>,
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Tour {
+    /// Node names in visiting order.
+    pub nodes: Vec<String>,
+    /// Travel plus dwell, s.
+    pub flight_time_s: Real,
+    pub legs: Vec<Leg>,
 }
 
-#[derive(Serialize)]
-struct JsonSample {
-    t_s: Real,
-    position_m: [Real; 3],
-    path_angle_rad: Real,
-    heading_rad: Real,
-    speed_mps: Real,
-    control: [Real; 3],
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    Optimal,
+    Fast,
 }
 
-#[derive(Serialize)]
-struct Controller {
-    kind: &'static str,
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Leg {
+    pub from: String,
+    pub to: String,
+    /// Mission time of the leg's start, s.
+    pub start_s: Real,
+    pub duration_s: Real,
+    pub method: Method,
+    /// Sample times start at 0 at the leg's start.
+    pub samples: Vec<JsonSample>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Reference {
+    pub duration_s: Real,
+    pub samples: Vec<JsonSample>,
+}
+
+/// A state of the kinematic model (thesis 4.24) and the control applied from it on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct JsonSample {
+    pub t_s: Real,
+    pub position_m: [Real; 3],
+    pub path_angle_rad: Real,
+    pub heading_rad: Real,
+    pub speed_mps: Real,
+    /// `[path-angle rate (rad/s), heading rate (rad/s), airspeed rate (m/s^2)]`.
+    pub control: [Real; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    Rclf,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Controller {
+    pub kind: ControllerKind,
     #[serde(rename = "Q")]
-    q: Vec<Vec<Real>>,
+    pub q: Rows,
     #[serde(rename = "R")]
-    r: Vec<Vec<Real>>,
+    pub r: Rows,
     #[serde(rename = "M")]
-    m: Vec<Vec<Real>>,
-    operating_points: Vec<OperatingPoint>,
+    pub m: Rows,
+    pub operating_points: Vec<OperatingPoint>,
 }
 
-#[derive(Serialize)]
-struct OperatingPoint {
-    path_angle_rad: Real,
-    heading_rad: Real,
-    speed_mps: Real,
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingPoint {
+    pub path_angle_rad: Real,
+    pub heading_rad: Real,
+    pub speed_mps: Real,
     #[serde(rename = "P")]
-    p: Vec<Vec<Real>>,
+    pub p: Rows,
 }
 
-#[derive(Serialize)]
-struct Supervision {
-    period_s: Real,
-    position_tolerance_m: Real,
-    arrival_tolerance_s: Real,
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Supervision {
+    pub period_s: Real,
+    pub position_tolerance_m: Real,
+    pub arrival_tolerance_s: Real,
 }
 
 /// An option written as its content (it is skipped when absent): serde_path_to_error follows
@@ -155,18 +220,32 @@ fn sample(s: &Sample) -> JsonSample {
     }
 }
 
-fn document(plan: &Plan) -> Document<'_> {
-    let name = |i: usize| plan.nodes.get(i).map_or("", |n| n.name.as_str());
+pub(crate) fn node_kind(role: NodeRole) -> NodeKind {
+    match role {
+        NodeRole::Base => NodeKind::Base,
+        NodeRole::Inspect => NodeKind::Inspect,
+        NodeRole::Waypoint => NodeKind::Waypoint,
+    }
+}
+
+/// The document of a plan.
+pub fn document(plan: &Plan) -> Document {
+    let name = |i: usize| {
+        plan.nodes
+            .get(i)
+            .map_or("", |n| n.name.as_str())
+            .to_string()
+    };
     let c = &plan.controller;
     Document {
-        schema: SCHEMA,
-        mission: &plan.mission,
+        schema: SCHEMA.to_string(),
+        mission: plan.mission.clone(),
         vehicle: Vehicle {
-            name: &plan.vehicle.name,
+            name: plan.vehicle.name.clone(),
             kind: match plan.vehicle.kind {
-                VehicleKind::PointMass => "point_mass",
-                VehicleKind::Quadrotor(_) => "quadrotor",
-                VehicleKind::Airship(_) => "airship",
+                VehicleKind::PointMass => VehicleKindTag::PointMass,
+                VehicleKind::Quadrotor(_) => VehicleKindTag::Quadrotor,
+                VehicleKind::Airship(_) => VehicleKindTag::Airship,
             },
             endurance_s: plan.vehicle.endurance_s.map(Real),
         },
@@ -176,12 +255,8 @@ fn document(plan: &Plan) -> Document<'_> {
             .map(|n| {
                 let p = &n.config.position_m;
                 Node {
-                    name: &n.name,
-                    kind: match n.role {
-                        NodeRole::Base => "base",
-                        NodeRole::Inspect => "inspect",
-                        NodeRole::Waypoint => "waypoint",
-                    },
+                    name: n.name.clone(),
+                    kind: node_kind(n.role),
                     position_m: [Real(p.x), Real(p.y), Real(p.z)],
                     path_angle_rad: Real(n.config.path_angle_rad),
                     heading_rad: Real(n.config.heading_rad),
@@ -210,8 +285,8 @@ fn document(plan: &Plan) -> Document<'_> {
                         start_s: Real(l.start_s),
                         duration_s: Real(l.trajectory.duration_s()),
                         method: match l.method {
-                            TrajectoryMethod::Optimal => "optimal",
-                            TrajectoryMethod::Fast => "fast",
+                            TrajectoryMethod::Optimal => Method::Optimal,
+                            TrajectoryMethod::Fast => Method::Fast,
                         },
                         samples: samples(&l.trajectory),
                     })
@@ -224,7 +299,7 @@ fn document(plan: &Plan) -> Document<'_> {
         }),
         total_flight_time_s: Real(plan.total_flight_time_s()),
         controller: Controller {
-            kind: "rclf",
+            kind: ControllerKind::Rclf,
             q: rows(&c.q),
             r: rows(&c.r),
             m: rows(&c.m),
@@ -247,26 +322,43 @@ fn document(plan: &Plan) -> Document<'_> {
     }
 }
 
-/// Serialises the plan; a non-finite number is reported with the path of its field.
-pub fn to_string(plan: &Plan) -> Result<String, EmitError> {
-    let doc = document(plan);
+/// Any document as pretty JSON, newline-terminated; a non-finite number is reported with the
+/// path of its field (every writer of `emit` that produces JSON goes through here).
+pub(crate) fn pretty<T: Serialize>(doc: &T) -> Result<String, EmitError> {
     let mut out = Vec::new();
     let mut ser = serde_json::Serializer::pretty(&mut out);
-    match serde_path_to_error::serialize(&doc, &mut ser) {
-        Ok(()) => {}
-        Err(e) => {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            return Err(if inner.to_string().contains(NON_FINITE) {
-                EmitError::NonFinite { path }
-            } else {
-                EmitError::Serialise(inner.to_string())
-            });
-        }
+    if let Err(e) = serde_path_to_error::serialize(doc, &mut ser) {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        return Err(if inner.to_string().contains(NON_FINITE) {
+            EmitError::NonFinite { path }
+        } else {
+            EmitError::Serialise(inner.to_string())
+        });
     }
     let mut text = String::from_utf8(out).map_err(|e| EmitError::Serialise(e.to_string()))?;
     text.push('\n');
     Ok(text)
+}
+
+/// Fails as [`to_string`] would on a non-finite number, writing nothing (for the formats that
+/// write only part of the plan, so that a NaN they would skip is still caught).
+pub(crate) fn check_finite(plan: &Plan) -> Result<(), EmitError> {
+    let mut ser = serde_json::Serializer::new(std::io::sink());
+    serde_path_to_error::serialize(&document(plan), &mut ser).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        if inner.to_string().contains(NON_FINITE) {
+            EmitError::NonFinite { path }
+        } else {
+            EmitError::Serialise(inner.to_string())
+        }
+    })
+}
+
+/// Serialises the plan; a non-finite number is reported with the path of its field.
+pub fn to_string(plan: &Plan) -> Result<String, EmitError> {
+    pretty(&document(plan))
 }
 
 #[cfg(test)]

@@ -1,15 +1,30 @@
-//! Emit: a compiled [`Plan`] written out for people and ground stations.
+//! Emit: a compiled [`Plan`] written out for people, maps and ground stations, and read back.
 //!
-//! - [`json`]: the `missionc.plan/1` JSON document (`docs/plan-format.md`).
+//! - [`json`]: the `missionc.plan/1` JSON document (`docs/plan-format.md`), whose types are
+//!   also the source of its JSON Schema ([`schema`]) and of [`read_plan`] ([`read`]);
+//! - [`qgc`]: QGroundControl `.plan` files, one per tour; [`geojson`]: an RFC 7946 feature
+//!   collection; [`csv`]: the samples, one row each; the first two need the mission's `origin`,
+//!   converted by [`geodesy`] (WGS-84), and QGroundControl's waypoints are the trajectory
+//!   decimated by [`decimate`].
 //!
 //! Writers never produce a non-finite number (serde_json would silently write `null`): every
-//! number passes through [`json::Real`], whose serialisation fails on NaN and infinity, and the
-//! failure is an [`EmitError`] naming the field.
+//! number passes through [`json::Real`], whose serialisation fails on NaN and infinity, or is
+//! checked before it is written (CSV), and the failure is an [`EmitError`] naming the field.
 
+pub mod csv;
+pub mod decimate;
+pub mod geodesy;
+pub mod geojson;
 pub mod json;
+pub mod qgc;
+pub mod read;
+pub mod schema;
 
+pub use read::read_plan;
+
+use crate::ir::Mission;
 use crate::plan::Plan;
-use miette::Diagnostic;
+use miette::{Diagnostic, SourceSpan};
 use thiserror::Error;
 
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
@@ -21,12 +36,134 @@ pub enum EmitError {
     )]
     NonFinite { path: String },
     #[error("internal error: cannot serialise the plan: {0}")]
-    #[diagnostic(code(emit::serialise))]
+    #[diagnostic(
+        code(emit::serialise),
+        help("this is a bug in missionc: please report it with the mission file")
+    )]
     Serialise(String),
+    #[error(
+        "`--format {format}` needs the mission's `origin`: its coordinates are geodetic (WGS-84)"
+    )]
+    #[diagnostic(
+        code(emit::no_origin),
+        help("anchor the local frame: add e.g. `origin lat 49.433 deg lon 0.274 deg alt 10 m` to the mission block")
+    )]
+    NoOrigin {
+        format: &'static str,
+        #[label("this mission has no `origin`")]
+        span: SourceSpan,
+    },
+    #[error("`--format qgc` writes tours of waypoints; a track mission has none (its reference is flown in time, which a waypoint list cannot carry)")]
+    #[diagnostic(
+        code(emit::qgc_track),
+        help("write the reference with `--format csv` or `--format geojson`, or the whole plan with `--format json`")
+    )]
+    QgcTrack {
+        #[label("a track mission")]
+        span: SourceSpan,
+    },
+    #[error("tour {tour}: the first waypoint is {altitude_m:.2} m above the base; QGroundControl's take-off needs a positive altitude")]
+    #[diagnostic(
+        code(emit::takeoff_altitude),
+        help("the take-off climbs vertically over the base to the first waypoint's altitude: put the points above the base")
+    )]
+    TakeoffAltitude {
+        tour: usize,
+        altitude_m: f64,
+        #[label("the base")]
+        span: SourceSpan,
+    },
+    #[error("the plan is not JSON: {message}")]
+    #[diagnostic(
+        code(emit::not_json),
+        help("give the file `missionc plan` wrote (`--format json`)")
+    )]
+    NotJson { message: String },
+    #[error("the plan's schema is {found}, not `missionc.plan/1`")]
+    #[diagnostic(
+        code(emit::wrong_schema),
+        help("this missionc reads `missionc.plan/1` documents: re-plan the mission with `missionc plan`")
+    )]
+    WrongSchema { found: String },
+    #[error("the plan is not a valid `missionc.plan/1` document at `{path}`: {message}")]
+    #[diagnostic(
+        code(emit::invalid_plan),
+        help("the document does not follow `schema/plan.schema.json`; re-plan the mission with `missionc plan`")
+    )]
+    InvalidPlan { path: String, message: String },
+    #[error("the plan is for mission \"{plan}\", not \"{mission}\"")]
+    #[diagnostic(
+        code(emit::other_mission),
+        help("give the plan of this mission, or re-plan it with `missionc plan`")
+    )]
+    OtherMission {
+        plan: String,
+        mission: String,
+        #[label("this mission")]
+        span: SourceSpan,
+    },
+    #[error("the plan's nodes do not match the mission's: {message}")]
+    #[diagnostic(
+        code(emit::node_mismatch),
+        help("the mission changed since it was planned: re-plan it with `missionc plan`")
+    )]
+    NodeMismatch {
+        message: String,
+        #[label("in the mission")]
+        span: Option<SourceSpan>,
+    },
+    #[error("malformed trajectory at `{path}`: {reason}")]
+    #[diagnostic(
+        code(emit::malformed_trajectory),
+        help("a trajectory has at least two samples at strictly increasing times from 0, and its `duration_s` is its last sample's time; re-plan the mission with `missionc plan`")
+    )]
+    MalformedTrajectory { path: String, reason: String },
+}
+
+/// The output formats of `missionc plan`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// The `missionc.plan/1` document.
+    Json,
+    /// QGroundControl `.plan` files, one per tour.
+    Qgc,
+    /// An RFC 7946 feature collection.
+    GeoJson,
+    /// The samples, one row each.
+    Csv,
+}
+
+/// The plan in `format`: one text per output file (several only for [`Format::Qgc`] with
+/// several tours, in tour order). The same plan always gives the same bytes.
+pub fn emit(plan: &Plan, mission: &Mission, format: Format) -> Result<Vec<String>, EmitError> {
+    match format {
+        Format::Json => plan_json(plan).map(|t| vec![t]),
+        Format::Qgc => qgc::plan_qgc(plan, mission),
+        Format::GeoJson => geojson::plan_geojson(plan, mission).map(|t| vec![t]),
+        Format::Csv => csv::plan_csv(plan).map(|t| vec![t]),
+    }
 }
 
 /// The plan as a `missionc.plan/1` JSON document (pretty-printed, newline-terminated; the
 /// same plan always gives the same bytes).
 pub fn plan_json(plan: &Plan) -> Result<String, EmitError> {
     json::to_string(plan)
+}
+
+/// The mission's origin, or the diagnostic of a format that needs it.
+pub(crate) fn origin_of(
+    mission: &Mission,
+    format: &'static str,
+) -> Result<crate::ir::Origin, EmitError> {
+    mission.origin.ok_or(EmitError::NoOrigin {
+        format,
+        span: mission_head(mission),
+    })
+}
+
+/// The `mission` keyword that opens the mission block (a label on the whole block would
+/// print the whole file).
+pub(crate) fn mission_head(mission: &Mission) -> SourceSpan {
+    let start = mission.span.start;
+    crate::span::Span::new(start, (start + "mission".len()).min(mission.span.end)).into()
 }

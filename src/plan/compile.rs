@@ -166,8 +166,35 @@ pub enum LegFailure {
     Optimal(Box<CollocationError>),
 }
 
+/// Where [`compile_with_progress`] is: a stage, and how much of it is done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    pub stage: Stage,
+    pub done: usize,
+    pub total: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The travel-time matrix (0 of 1, then 1 of 1).
+    Matrix,
+    /// Routing round `done + 1` of at most `total`.
+    Routing,
+    /// Legs planned in the current routing round (or the waypoint mission's legs).
+    Legs,
+}
+
 /// Compiles a checked mission (the plan stage's entry point).
 pub fn compile(mission: &Mission) -> Result<Plan, PlanError> {
+    compile_with_progress(mission, &|_| {})
+}
+
+/// [`compile`], telling `progress` how far it is (for a progress bar: the library itself
+/// never prints). Called from the compiling thread only.
+pub fn compile_with_progress(
+    mission: &Mission,
+    progress: &dyn Fn(Progress),
+) -> Result<Plan, PlanError> {
     let wind = WindField::new(&mission.wind);
     let base = PlanNode {
         name: mission.base.name.clone(),
@@ -181,11 +208,11 @@ pub fn compile(mission: &Mission) -> Result<Plan, PlanError> {
         Task::Track(track) => (Vec::new(), Some(track_reference(track))),
         Task::Waypoints(points) => {
             nodes.extend(points.iter().map(|p| node(p, NodeRole::Waypoint)));
-            (vec![waypoint_tour(mission, &nodes, &wind)?], None)
+            (vec![waypoint_tour(mission, &nodes, &wind, progress)?], None)
         }
         Task::Inspect(points) => {
             nodes.extend(super::tours::inspection_nodes(points));
-            let (tours, times) = super::tours::inspection_tours(mission, &nodes, &wind)?;
+            let (tours, times) = super::tours::inspection_tours(mission, &nodes, &wind, progress)?;
             matrix_seconds = Some(times.seconds);
             (tours, None)
         }
@@ -264,8 +291,10 @@ fn waypoint_tour(
     mission: &Mission,
     nodes: &[PlanNode],
     wind: &WindField,
+    progress: &dyn Fn(Progress),
 ) -> Result<Tour, PlanError> {
     let order: Vec<usize> = (0..nodes.len()).collect();
+    let total = order.len() - 1;
     fly_tour(
         mission,
         nodes,
@@ -273,6 +302,13 @@ fn waypoint_tour(
         &order,
         0.0,
         OnCollocationFailure::Fail,
+        &|done| {
+            progress(Progress {
+                stage: Stage::Legs,
+                done,
+                total,
+            })
+        },
     )
 }
 
@@ -290,6 +326,7 @@ pub(crate) enum OnCollocationFailure {
 /// The legs through `order` (node indices), the first starting at mission time `start_s`,
 /// each after the previous one arrived plus its dwell, each planned by the mission's method
 /// with the forecast of its start time.
+/// `leg_done` is told the number of legs planned after each one (progress).
 pub(crate) fn fly_tour(
     mission: &Mission,
     nodes: &[PlanNode],
@@ -297,6 +334,7 @@ pub(crate) fn fly_tour(
     order: &[usize],
     start_s: f64,
     on_failure: OnCollocationFailure,
+    leg_done: &dyn Fn(usize),
 ) -> Result<Tour, PlanError> {
     let mut legs = Vec::with_capacity(order.len().saturating_sub(1));
     let mut clock_s = start_s;
@@ -344,6 +382,7 @@ pub(crate) fn fly_tour(
             method,
             trajectory,
         });
+        leg_done(legs.len());
     }
     Ok(Tour {
         nodes: order.to_vec(),

@@ -19,5 +19,5 @@ pub mod tours;
 pub mod track;
 pub mod trajectory;
 
-pub use compile::{compile, Plan, PlanError};
+pub use compile::{compile, compile_with_progress, Plan, PlanError, Progress, Stage};
 pub use trajectory::{LegProblem, Sample, Trajectory, Violation};

@@ -20,7 +20,9 @@
 //!    rounds, then the plan fails with the tour that does not fit. A warm-started optimum is
 //!    never slower than its fast leg, so the usual outcome is one round.
 
-use super::compile::{fly_tour, NodeRole, OnCollocationFailure, PlanError, PlanNode, Tour};
+use super::compile::{
+    fly_tour, NodeRole, OnCollocationFailure, PlanError, PlanNode, Progress, Stage, Tour,
+};
 use super::matrix::{self, TravelTimes};
 use crate::ir::Mission;
 use crate::route;
@@ -37,15 +39,23 @@ pub fn inspection_tours(
     mission: &Mission,
     nodes: &[PlanNode],
     wind: &WindField,
+    progress: &dyn Fn(Progress),
 ) -> Result<(Vec<Tour>, TravelTimes), PlanError> {
+    let report = |stage, done, total| progress(Progress { stage, done, total });
+    report(Stage::Matrix, 0, 1);
     let times = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, 0.0);
+    report(Stage::Matrix, 1, 1);
     isolated_points(nodes, &times)?;
     let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
     let endurance = mission.vehicle.endurance_s.unwrap_or(f64::INFINITY);
     let mut round = 1;
     loop {
+        report(Stage::Routing, round - 1, MAX_ROUNDS);
         let routes = route_points(mission, nodes, &travel)?;
-        let tours = fly_tours(mission, nodes, wind, &routes)?;
+        let total: usize = routes.iter().map(|r| r.len() + 1).sum();
+        let tours = fly_tours(mission, nodes, wind, &routes, &|done| {
+            report(Stage::Legs, done, total)
+        })?;
         // The endurance holds up to rounding of sums of ~1e3 s terms.
         let Some(over) = tours
             .iter()
@@ -148,8 +158,10 @@ fn fly_tours(
     nodes: &[PlanNode],
     wind: &WindField,
     routes: &[Vec<usize>],
+    legs_done: &dyn Fn(usize),
 ) -> Result<Vec<Tour>, PlanError> {
     let mut clock_s = 0.0;
+    let mut before = 0;
     let mut tours = Vec::with_capacity(routes.len());
     for (k, r) in routes.iter().enumerate() {
         if k > 0 {
@@ -166,7 +178,9 @@ fn fly_tours(
             &order,
             clock_s,
             OnCollocationFailure::KeepFast,
+            &|done| legs_done(before + done),
         )?;
+        before += tour.legs.len();
         clock_s += tour.flight_time_s;
         tours.push(tour);
     }
