@@ -274,6 +274,31 @@ mission "five points" {
     }
 
     #[test]
+    fn progress_reports_every_stage_and_every_leg() {
+        let mission = crate::check_source(SMALL).mission.expect("checks");
+        let seen = std::cell::RefCell::new(Vec::new());
+        let plan = crate::plan::compile_with_progress(&mission, &|p| seen.borrow_mut().push(p))
+            .expect("plans");
+        let seen = seen.into_inner();
+        let matrix: Vec<_> = seen.iter().filter(|p| p.stage == Stage::Matrix).collect();
+        assert_eq!(matrix.len(), 2);
+        assert_eq!((matrix[1].done, matrix[1].total), (1, 1));
+        assert!(seen.iter().any(|p| p.stage == Stage::Routing));
+        // The last round's legs: 1, 2, ... up to the number of legs of the plan.
+        let legs: usize = plan.tours.iter().map(|t| t.legs.len()).sum();
+        let last: Vec<usize> = seen
+            .iter()
+            .rev()
+            .take_while(|p| p.stage == Stage::Legs)
+            .map(|p| p.done)
+            .collect();
+        assert_eq!(last, (1..=legs).rev().collect::<Vec<_>>());
+        assert!(seen.iter().all(|p| p.done <= p.total));
+        // Reporting changes nothing.
+        assert_eq!(crate::plan::compile(&mission).ok(), Some(plan));
+    }
+
+    #[test]
     fn a_point_no_trajectory_leaves_is_named() {
         // The normative example's P1-west: 1 m outside the clearance, facing the pier, with
         // the 0.3 m/s forecast wind (1.4 x under the deck) pushing toward it.

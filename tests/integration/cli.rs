@@ -144,3 +144,40 @@ fn plan_refuses_invalid_missions_and_missing_files() {
     let missing = missionc(&["plan", "missions/no-such-file.mission"]);
     assert_eq!(missing.status.code(), Some(2));
 }
+
+#[test]
+fn plan_formats_on_the_command_line() {
+    let mission = "tests/data/emit/five-points.mission";
+    // CSV to stdout; no progress bar when stderr is not a terminal.
+    let csv = missionc(&["plan", mission, "--format", "csv"]);
+    assert_eq!(csv.status.code(), Some(0), "{}", stderr(&csv));
+    assert!(stdout(&csv).starts_with("tour,leg,from,to,t_s,"));
+    assert_eq!(stderr(&csv), "");
+    // Two tours cannot go to one stdout.
+    let qgc = missionc(&["plan", mission, "--format", "qgc"]);
+    assert_eq!(qgc.status.code(), Some(2));
+    assert!(stderr(&qgc).contains("-o OUT"), "{}", stderr(&qgc));
+    assert_eq!(stdout(&qgc), "");
+    // -o: one file per tour, nothing else left in the folder.
+    let dir = std::env::temp_dir().join(format!("missionc-qgc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = dir.join("flight.plan").to_string_lossy().into_owned();
+    let written = missionc(&["plan", mission, "--format", "qgc", "-o", &out]);
+    assert_eq!(written.status.code(), Some(0), "{}", stderr(&written));
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("listing")
+        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+        .collect();
+    names.sort();
+    assert_eq!(names, vec!["flight-tour1.plan", "flight-tour2.plan"]);
+    let first: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("flight-tour1.plan")).expect("file"))
+            .expect("JSON");
+    assert_eq!(first["fileType"], "Plan");
+    let _ = std::fs::remove_dir_all(&dir);
+    // A format that needs the origin, on a mission without one: a diagnostic, exit 1.
+    let geo = missionc(&["plan", "missions/tracking-line.mission", "--format", "geojson"]);
+    assert_eq!(geo.status.code(), Some(1));
+    assert!(stderr(&geo).contains("emit::no_origin"), "{}", stderr(&geo));
+    assert_eq!(stdout(&geo), "");
+}
