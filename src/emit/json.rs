@@ -220,6 +220,14 @@ fn sample(s: &Sample) -> JsonSample {
     }
 }
 
+pub(crate) fn vehicle_kind(kind: &VehicleKind) -> VehicleKindTag {
+    match kind {
+        VehicleKind::PointMass => VehicleKindTag::PointMass,
+        VehicleKind::Quadrotor(_) => VehicleKindTag::Quadrotor,
+        VehicleKind::Airship(_) => VehicleKindTag::Airship,
+    }
+}
+
 pub(crate) fn node_kind(role: NodeRole) -> NodeKind {
     match role {
         NodeRole::Base => NodeKind::Base,
@@ -242,11 +250,7 @@ pub fn document(plan: &Plan) -> Document {
         mission: plan.mission.clone(),
         vehicle: Vehicle {
             name: plan.vehicle.name.clone(),
-            kind: match plan.vehicle.kind {
-                VehicleKind::PointMass => VehicleKindTag::PointMass,
-                VehicleKind::Quadrotor(_) => VehicleKindTag::Quadrotor,
-                VehicleKind::Airship(_) => VehicleKindTag::Airship,
-            },
+            kind: vehicle_kind(&plan.vehicle.kind),
             endurance_s: plan.vehicle.endurance_s.map(Real),
         },
         nodes: plan

@@ -10,7 +10,8 @@
 //!    dwells (`emit::node_mismatch`), and every name a tour or leg uses is one of them;
 //! 5. the trajectories: at least two samples, times from 0 strictly increasing, `duration_s`
 //!    the last time (`emit::malformed_trajectory`); legs chaining their tour's nodes, a
-//!    reference exactly for a track mission, square gains (`emit::invalid_plan`).
+//!    reference exactly for a track mission, the mission's vehicle kind, square gains of the
+//!    size of the mission's law (`emit::invalid_plan`).
 //!
 //! Numbers read back exactly (serde_json's `float_roundtrip`), so a plan written and read
 //! again is equal to the original.
@@ -56,6 +57,16 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
             mission: mission.name.clone(),
             span: super::mission_head(mission),
         });
+    }
+    let kind = json::vehicle_kind(&mission.vehicle.kind);
+    if doc.vehicle.kind != kind {
+        return Err(invalid(
+            "vehicle.kind",
+            format!(
+                "the plan is for a {:?} vehicle, the mission's is a {:?}",
+                doc.vehicle.kind, kind
+            ),
+        ));
     }
     let nodes = nodes(&doc, mission)?;
     let index = |name: &str, path: String| {
@@ -152,7 +163,7 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
             .collect(),
         tours,
         reference,
-        controller: controller(&doc.controller)?,
+        controller: controller(&doc.controller, gain_size(mission))?,
         supervision: mission.supervision,
     })
 }
@@ -299,8 +310,24 @@ fn square(rows: &Rows, path: &str) -> Result<DMatrix<f64>, EmitError> {
     Ok(DMatrix::from_fn(n, n, |i, j| rows[i][j].0))
 }
 
-fn controller(c: &json::Controller) -> Result<ControllerPlan, EmitError> {
+/// The state length of the mission's tracking law: 9 for an airship, 6 for the kinematic law,
+/// 4 for its planar variant (`docs/plan-format.md`, Controller).
+fn gain_size(mission: &Mission) -> usize {
+    match mission.vehicle.kind {
+        crate::ir::VehicleKind::Airship(_) => 9,
+        _ if mission.limits.vertical.is_none() => 4,
+        _ => 6,
+    }
+}
+
+fn controller(c: &json::Controller, size: usize) -> Result<ControllerPlan, EmitError> {
     let q = square(&c.q, "controller.Q")?;
+    if q.nrows() != size {
+        return Err(invalid(
+            "controller.Q",
+            format!("{0} x {0}, the mission's law has {size} states", q.nrows()),
+        ));
+    }
     let m = square(&c.m, "controller.M")?;
     if m.nrows() != q.nrows() {
         return Err(invalid("controller.M", "not of Q's size".into()));

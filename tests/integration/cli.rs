@@ -170,13 +170,19 @@ fn plan_formats_on_the_command_line() {
         .collect();
     names.sort();
     assert_eq!(names, vec!["flight-tour1.plan", "flight-tour2.plan"]);
-    let first: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("flight-tour1.plan")).expect("file"))
-            .expect("JSON");
+    let first: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("flight-tour1.plan")).expect("file"),
+    )
+    .expect("JSON");
     assert_eq!(first["fileType"], "Plan");
     let _ = std::fs::remove_dir_all(&dir);
     // A format that needs the origin, on a mission without one: a diagnostic, exit 1.
-    let geo = missionc(&["plan", "missions/tracking-line.mission", "--format", "geojson"]);
+    let geo = missionc(&[
+        "plan",
+        "missions/tracking-line.mission",
+        "--format",
+        "geojson",
+    ]);
     assert_eq!(geo.status.code(), Some(1));
     assert!(stderr(&geo).contains("emit::no_origin"), "{}", stderr(&geo));
     assert_eq!(stdout(&geo), "");

@@ -78,6 +78,23 @@ fn a_field_of_the_wrong_type() {
 }
 
 #[test]
+fn another_vehicle_or_gains_of_another_size() {
+    let (mission, v) = five_points();
+    let mut airship = v.clone();
+    airship["vehicle"]["kind"] = json!("airship");
+    assert!(matches!(
+        read(&airship, &mission),
+        EmitError::InvalidPlan { .. }
+    ));
+    let mut planar = v;
+    planar["controller"]["Q"] = json!([[1.0, 0.0], [0.0, 1.0]]);
+    assert!(matches!(
+        read(&planar, &mission),
+        EmitError::InvalidPlan { .. }
+    ));
+}
+
+#[test]
 fn legs_that_do_not_chain_their_tour() {
     let (mission, mut v) = five_points();
     let first = v["tours"][0]["legs"][0].clone();
