@@ -18,6 +18,7 @@ pub const SCHEMA: &str = "missionc.plan/1";
 /// A number that refuses to be serialised unless finite. (Reading needs no such guard: JSON
 /// has no NaN or infinity, and serde_json refuses a literal that overflows `f64`.)
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, JsonSchema)]
+#[schemars(description = "A finite number (a plan never holds NaN or infinity).")]
 pub struct Real(pub f64);
 
 impl Serialize for Real {

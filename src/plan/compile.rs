@@ -294,7 +294,7 @@ fn waypoint_tour(
     progress: &dyn Fn(Progress),
 ) -> Result<Tour, PlanError> {
     let order: Vec<usize> = (0..nodes.len()).collect();
-    let total = order.len() - 1;
+    let total = order.len().saturating_sub(1);
     fly_tour(
         mission,
         nodes,
