@@ -63,6 +63,9 @@ enum Command {
         /// errors).
         #[arg(long, value_name = "DIR")]
         plot: Option<PathBuf>,
+        /// Fly this plan (from `missionc plan FILE -o PLAN`) instead of planning the mission.
+        #[arg(long, value_name = "PLAN")]
+        plan: Option<PathBuf>,
     },
     /// Solve a routing instance in VRPLIB format (see docs/routing.md).
     Route {
@@ -134,12 +137,14 @@ fn main() -> ExitCode {
             monte_carlo,
             seed,
             plot,
+            plan,
         } => cli::sim::sim(&cli::sim::SimArgs {
             file: &file,
             json,
             monte_carlo,
             seed,
             plot: plot.as_deref(),
+            plan: plan.as_deref(),
         }),
         Command::Route {
             file,

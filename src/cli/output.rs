@@ -25,7 +25,6 @@ fn write_synced(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// Writes `bytes` to a temporary file beside `path`, flushes it to disk and renames it over
 /// `path`: readers see the old file or the whole new one, never a part (an interrupted run
 /// leaves at most the temporary file, which is removed on any error here).
-#[allow(dead_code)]
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     write_atomic_all(&[(path, bytes)]).map_err(|(_, e)| e)
 }

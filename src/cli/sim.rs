@@ -15,6 +15,8 @@ pub struct SimArgs<'a> {
     pub monte_carlo: Option<usize>,
     pub seed: u64,
     pub plot: Option<&'a Path>,
+    /// A `missionc.plan/1` document of this mission to fly instead of planning it.
+    pub plan: Option<&'a Path>,
 }
 
 pub fn sim(args: &SimArgs) -> ExitCode {
@@ -34,12 +36,33 @@ pub fn sim(args: &SimArgs) -> ExitCode {
     let Some(mission) = outcome.mission.filter(|_| !has_errors) else {
         return ExitCode::from(EXIT_ERRORS);
     };
-    let plan = match missionc::plan::compile(&mission) {
-        Ok(p) => p,
-        Err(e) => {
-            eprint!("{}", render_diagnostic(&name, &source, e, color()));
-            return ExitCode::from(EXIT_ERRORS);
+    let plan = match args.plan {
+        Some(path) => {
+            let plan_name = path.display().to_string();
+            let text = match std::fs::read_to_string(path) {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("error: cannot read {plan_name}: {e}");
+                    return ExitCode::from(EXIT_USAGE);
+                }
+            };
+            // The plan's diagnostics point into the mission (its nodes, its name).
+            match missionc::emit::read_plan(&text, &mission) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: {plan_name} is not a plan of {name}:");
+                    eprint!("{}", render_diagnostic(&name, &source, e, color()));
+                    return ExitCode::from(EXIT_ERRORS);
+                }
+            }
         }
+        None => match missionc::plan::compile(&mission) {
+            Ok(p) => p,
+            Err(e) => {
+                eprint!("{}", render_diagnostic(&name, &source, e, color()));
+                return ExitCode::from(EXIT_ERRORS);
+            }
+        },
     };
     if let Some(runs) = args.monte_carlo {
         return monte_carlo(&mission, &plan, runs, args.seed, args.json, &name, &source);

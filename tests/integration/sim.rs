@@ -117,3 +117,141 @@ fn the_bridge_flies() {
     assert_eq!(f.report.points_total, plan.nodes.len() - 1);
     assert!(f.report.min_clearance_m.is_some_and(|c| c > 0.0));
 }
+
+mod cli {
+    use std::process::Command;
+
+    fn missionc() -> Command {
+        Command::new(env!("CARGO_BIN_EXE_missionc"))
+    }
+
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("missionc-sim-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        dir
+    }
+
+    const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/missions/example-3-1.mission");
+    const LINE: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/missions/tracking-line.mission"
+    );
+
+    #[test]
+    fn the_json_report_has_the_documented_fields() {
+        let out = missionc()
+            .args(["sim", EXAMPLE, "--json"])
+            .output()
+            .expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        for field in [
+            "success",
+            "points_inspected",
+            "max_position_error_m",
+            "rms_position_error_m",
+            "periodic_updates",
+            "anticipated_updates",
+            "min_clearance_m",
+            "tours",
+        ] {
+            assert!(v.get(field).is_some(), "{field} missing: {v}");
+        }
+        assert_eq!(v["success"], true);
+        let tour = &v["tours"][0];
+        for field in ["planned_s", "flown_s", "endurance_margin_s"] {
+            assert!(tour.get(field).is_some(), "{field} missing: {tour}");
+        }
+    }
+
+    #[test]
+    fn a_saved_plan_flies_like_the_compiled_one_and_plots_are_written() {
+        let dir = scratch("plan");
+        let plan = dir.join("plan.json");
+        let status = missionc()
+            .args(["plan", EXAMPLE, "-o"])
+            .arg(&plan)
+            .status()
+            .expect("runs");
+        assert!(status.success());
+        let fresh = missionc()
+            .args(["sim", EXAMPLE, "--json"])
+            .output()
+            .expect("runs");
+        let saved = missionc()
+            .args(["sim", EXAMPLE, "--json", "--plan"])
+            .arg(&plan)
+            .arg("--plot")
+            .arg(dir.join("figures"))
+            .output()
+            .expect("runs");
+        assert!(
+            saved.status.success(),
+            "{}",
+            String::from_utf8_lossy(&saved.stderr)
+        );
+        // The plan round-trips exactly (emit::read_plan), so the flight is the same.
+        assert_eq!(fresh.stdout, saved.stdout);
+        for f in ["3d", "xy", "xz", "angles", "controls", "errors"] {
+            let svg = std::fs::read_to_string(dir.join("figures").join(format!("{f}.svg")))
+                .unwrap_or_else(|e| panic!("{f}.svg: {e}"));
+            assert!(
+                svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+                "{f}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_plan_of_another_mission_is_refused_with_a_diagnostic() {
+        let dir = scratch("other");
+        let plan = dir.join("plan.json");
+        assert!(missionc()
+            .args(["plan", EXAMPLE, "-o"])
+            .arg(&plan)
+            .status()
+            .expect("runs")
+            .success());
+        let out = missionc()
+            .args(["sim", LINE, "--plan"])
+            .arg(&plan)
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("runs");
+        assert_eq!(out.status.code(), Some(1));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains("emit::other_mission"), "{stderr}");
+        assert!(out.stdout.is_empty());
+    }
+
+    #[test]
+    fn monte_carlo_reports_a_success_rate_reproducibly() {
+        let run = || {
+            missionc()
+                .args([
+                    "sim",
+                    EXAMPLE,
+                    "--monte-carlo",
+                    "6",
+                    "--seed",
+                    "3",
+                    "--json",
+                ])
+                .output()
+                .expect("runs")
+        };
+        let (a, b) = (run(), run());
+        assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+        assert_eq!(a.stdout, b.stdout);
+        let v: serde_json::Value = serde_json::from_slice(&a.stdout).expect("JSON");
+        assert_eq!(v["runs"], 6);
+        let rate = v["success_rate"].as_f64().expect("a number");
+        assert!((0.0..=1.0).contains(&rate));
+        assert!(v["max_position_error_m"]["p90"].as_f64().is_some());
+    }
+}
