@@ -302,7 +302,8 @@ impl Vehicle {
                 let moved = key
                     .iter()
                     .zip(trimmed_for.iter())
-                    .any(|(a, b)| !((a - b).abs() <= TRIM_REUSE_TOLERANCE));
+                    // (NaN, the initial key, always counts as moved.)
+                    .any(|(a, b)| (a - b).abs().is_nan() || (a - b).abs() > TRIM_REUSE_TOLERANCE);
                 if moved {
                     if let Ok(t3) = law.model.trim_rates(s[3], s[4], s[5], &rates, &calm) {
                         *trim = t3;

@@ -64,6 +64,7 @@ fn two_tours() -> Record {
             (2.2, UpdateKind::Spatial),
             (21.0, UpdateKind::Periodic),
         ],
+        replans: Vec::new(),
     }
 }
 
@@ -121,6 +122,7 @@ fn an_empty_record_and_a_single_sample_draw_well_formed_figures() {
         Record {
             samples: vec![sample(0.0, 0, false)],
             updates: vec![(0.0, UpdateKind::Periodic)],
+            replans: Vec::new(),
         },
     ] {
         let figures = with_record(record);
