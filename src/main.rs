@@ -54,8 +54,8 @@ enum Command {
         json: bool,
         /// Fly the plan this many times with seeded random gusts; report the success rate and
         /// error percentiles.
-        #[arg(long, value_name = "N")]
-        monte_carlo: Option<usize>,
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), conflicts_with_all = ["plot"])]
+        monte_carlo: Option<u32>,
         /// Seed of the Monte Carlo gusts.
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -141,7 +141,7 @@ fn main() -> ExitCode {
         } => cli::sim::sim(&cli::sim::SimArgs {
             file: &file,
             json,
-            monte_carlo,
+            monte_carlo: monte_carlo.map(|n| n as usize),
             seed,
             plot: plot.as_deref(),
             plan: plan.as_deref(),

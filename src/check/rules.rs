@@ -473,8 +473,9 @@ fn clear_of_obstacles(r: &mut Reader<'_>, parts: &Parts) {
     }
 }
 
-/// A lower bound of the out-and-back flight time to each inspection point, plus its dwell,
-/// against the endurance. Outbound and back each take at least
+/// The reserve must leave flight time (`reserve_exceeds_endurance`); then a lower bound of the
+/// out-and-back flight time to each inspection point, plus its dwell, against the endurance
+/// less the reserve. Outbound and back each take at least
 /// max(d / (V_max + W_max), |dz| / (V_max sin(gamma_max) + W_max)), where W_max is the
 /// strongest forecast wind times the largest Venturi factor (wind can only help up to that).
 fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limits) {
@@ -491,7 +492,10 @@ fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limi
         return;
     }
     // Every tour keeps the reserve.
-    let endurance = endurance - vehicle.reserve_s;
+    let full_endurance = endurance;
+    let Some(endurance) = vehicle.tour_budget_s() else {
+        return;
+    };
     let Some(Some(base)) = &parts.base else {
         return;
     };
@@ -519,7 +523,7 @@ fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limi
                 endurance_s: if vehicle.reserve_s > 0.0 {
                     format!(
                         "{} (less the reserve of {} s)",
-                        fmt_num(endurance + vehicle.reserve_s),
+                        fmt_num(full_endurance),
                         fmt_num(vehicle.reserve_s)
                     )
                 } else {

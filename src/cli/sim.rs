@@ -1,6 +1,6 @@
 //! `missionc sim`: check, plan (or read a plan), fly it with supervision, report.
 
-use super::{color, output::write_atomic, EXIT_ERRORS, EXIT_USAGE};
+use super::{color, output::write_atomic_all, EXIT_ERRORS, EXIT_USAGE};
 use missionc::diagnostic::{render, render_diagnostic};
 use missionc::sim::flight::{fly, Flight};
 use missionc::sim::report::{PointOutcome, Report};
@@ -87,12 +87,17 @@ pub fn sim(args: &SimArgs) -> ExitCode {
             eprintln!("error: cannot create {}: {e}", dir.display());
             return ExitCode::from(EXIT_USAGE);
         }
-        for f in &figures {
-            let path = dir.join(&f.file_name);
-            if let Err(e) = write_atomic(&path, f.svg.as_bytes()) {
-                eprintln!("error: cannot write {}: {e}", path.display());
-                return ExitCode::from(EXIT_USAGE);
-            }
+        // All figures or none: every temporary file is written before any is renamed.
+        let paths: Vec<std::path::PathBuf> =
+            figures.iter().map(|f| dir.join(&f.file_name)).collect();
+        let files: Vec<(&Path, &[u8])> = paths
+            .iter()
+            .zip(&figures)
+            .map(|(p, f)| (p.as_path(), f.svg.as_bytes()))
+            .collect();
+        if let Err((path, e)) = write_atomic_all(&files) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return ExitCode::from(EXIT_USAGE);
         }
     }
     let mut stdout = std::io::stdout().lock();
@@ -189,7 +194,7 @@ fn monte_carlo(
     let mut stdout = std::io::stdout().lock();
     if json {
         match serde_json::to_string_pretty(&report) {
-            Ok(text) if text_is_finite(&report) => {
+            Ok(text) if report.is_finite() => {
                 let _ = writeln!(stdout, "{text}");
             }
             _ => {
@@ -226,26 +231,4 @@ fn monte_carlo(
         );
     }
     ExitCode::SUCCESS
-}
-
-fn text_is_finite(r: &missionc::sim::monte_carlo::MonteCarloReport) -> bool {
-    let q = |p: &missionc::sim::monte_carlo::Percentiles| [p.p50, p.p90, p.p99, p.max];
-    q(&r.max_position_error_m)
-        .iter()
-        .chain(q(&r.rms_position_error_m).iter())
-        .chain(std::iter::once(&r.success_rate))
-        .chain(
-            r.outcomes
-                .iter()
-                .flat_map(|o| {
-                    [
-                        o.max_position_error_m,
-                        o.rms_position_error_m,
-                        o.min_clearance_m.unwrap_or(0.0),
-                    ]
-                })
-                .collect::<Vec<_>>()
-                .iter(),
-        )
-        .all(|x| x.is_finite())
 }

@@ -39,6 +39,8 @@ pub struct RunOutcome {
     pub max_position_error_m: f64,
     pub rms_position_error_m: f64,
     pub min_clearance_m: Option<f64>,
+    /// The flight diverged (its errors are then not counted in the percentiles).
+    pub diverged: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -49,6 +51,26 @@ pub struct MonteCarloReport {
     pub max_position_error_m: Percentiles,
     pub rms_position_error_m: Percentiles,
     pub outcomes: Vec<RunOutcome>,
+}
+
+impl MonteCarloReport {
+    /// Whether every number of the report is finite (the JSON writer's precondition).
+    pub fn is_finite(&self) -> bool {
+        let q = |p: &Percentiles| [p.p50, p.p90, p.p99, p.max];
+        let outcomes = self.outcomes.iter().flat_map(|o| {
+            [
+                o.max_position_error_m,
+                o.rms_position_error_m,
+                o.min_clearance_m.unwrap_or(0.0),
+            ]
+        });
+        q(&self.max_position_error_m)
+            .into_iter()
+            .chain(q(&self.rms_position_error_m))
+            .chain(std::iter::once(self.success_rate))
+            .chain(outcomes)
+            .all(f64::is_finite)
+    }
 }
 
 /// Nearest-rank percentile of sorted values (`q` in (0, 1]).
@@ -73,6 +95,11 @@ fn percentiles(mut values: Vec<f64>) -> Percentiles {
         p99: percentile(&values, 0.99),
         max: values[values.len() - 1],
     }
+}
+
+/// `value` of the runs that did not diverge.
+fn flown(outcomes: &[RunOutcome], value: impl Fn(&RunOutcome) -> f64) -> Vec<f64> {
+    outcomes.iter().filter(|o| !o.diverged).map(value).collect()
 }
 
 /// The seed of run `k` (SplitMix of the pair, so neighbouring runs are unrelated).
@@ -135,14 +162,27 @@ pub fn monte_carlo(
         .into_par_iter()
         .map(|k| {
             let s = run_seed(seed, k);
-            let f = fly(mission, plan, &random_wind(mission, plan, s))?;
-            Ok(RunOutcome {
-                seed: s,
-                success: f.report.success,
-                max_position_error_m: f.report.max_position_error_m,
-                rms_position_error_m: f.report.rms_position_error_m,
-                min_clearance_m: f.report.min_clearance_m,
-            })
+            match fly(mission, plan, &random_wind(mission, plan, s)) {
+                Ok(f) => Ok(RunOutcome {
+                    seed: s,
+                    success: f.report.success,
+                    max_position_error_m: f.report.max_position_error_m,
+                    rms_position_error_m: f.report.rms_position_error_m,
+                    min_clearance_m: f.report.min_clearance_m,
+                    diverged: false,
+                }),
+                // A run the gusts drove out of the model's domain is a failed run (its seed
+                // says which); a flight that cannot be set up fails them all alike.
+                Err(FlightError::Diverged { .. }) => Ok(RunOutcome {
+                    seed: s,
+                    success: false,
+                    max_position_error_m: 0.0,
+                    rms_position_error_m: 0.0,
+                    min_clearance_m: None,
+                    diverged: true,
+                }),
+                Err(e) => Err(e),
+            }
         })
         .collect::<Result<_, FlightError>>()?;
     let successes = outcomes.iter().filter(|o| o.success).count();
@@ -154,12 +194,8 @@ pub fn monte_carlo(
         } else {
             successes as f64 / runs as f64
         },
-        max_position_error_m: percentiles(
-            outcomes.iter().map(|o| o.max_position_error_m).collect(),
-        ),
-        rms_position_error_m: percentiles(
-            outcomes.iter().map(|o| o.rms_position_error_m).collect(),
-        ),
+        max_position_error_m: percentiles(flown(&outcomes, |o| o.max_position_error_m)),
+        rms_position_error_m: percentiles(flown(&outcomes, |o| o.rms_position_error_m)),
         outcomes,
     })
 }

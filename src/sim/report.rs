@@ -13,7 +13,8 @@ pub enum PointOutcome {
     Reached,
     /// Passed the point's gate, blown past it: handed to the next point (thesis 3.3.3).
     Overshot,
-    /// Not reached within three times the leg's planned time plus a minute.
+    /// Not reached within three times the leg's planned time plus
+    /// [`super::flight::GIVE_UP_AFTER_S`], or (a quadrotor) blown off it while hovering.
     Missed,
 }
 
@@ -27,6 +28,8 @@ pub struct PointReport {
     pub at_s: f64,
     /// Distance to the point then, m.
     pub distance_m: f64,
+    /// Farthest distance from the point while dwelling, m (`None` without a dwell).
+    pub dwell_farthest_m: Option<f64>,
 }
 
 impl PointReport {
@@ -54,7 +57,7 @@ pub struct TourReport {
     pub points: Vec<PointReport>,
     pub periodic_updates: usize,
     pub anticipated_updates: usize,
-    /// Updates whose re-plan found no leg (the previous reference was kept).
+    /// Spatial updates whose re-plan found no leg (the previous reference was kept).
     pub failed_updates: usize,
     pub max_position_error_m: f64,
 }
@@ -67,6 +70,8 @@ pub struct Report {
     pub success: bool,
     pub points_inspected: usize,
     pub points_total: usize,
+    /// The mission's points that no tour flew to.
+    pub unvisited: Vec<String>,
     pub max_position_error_m: f64,
     pub rms_position_error_m: f64,
     pub periodic_updates: usize,
@@ -135,7 +140,11 @@ impl Report {
                 t.max_position_error_m,
                 t.endurance_margin_s.unwrap_or(0.0),
             ]);
-            numbers.extend(t.points.iter().flat_map(|p| [p.at_s, p.distance_m]));
+            numbers.extend(
+                t.points
+                    .iter()
+                    .flat_map(|p| [p.at_s, p.distance_m, p.dwell_farthest_m.unwrap_or(0.0)]),
+            );
         }
         numbers.iter().all(|x| x.is_finite())
     }

@@ -45,6 +45,10 @@ pub const GIVE_UP_AFTER_S: f64 = 300.0;
 /// Interval of the record, s.
 pub const RECORD_PERIOD_S: f64 = 0.5;
 
+/// A quadrotor's inspection hover that strays farther than this many position tolerances from
+/// the point has not inspected it.
+pub const DWELL_DRIFT_TOLERANCES: f64 = 2.0;
+
 /// A point counts as overshot when its gate is crossed within this many position tolerances.
 pub const CAPTURE_TOLERANCES: f64 = 4.0;
 
@@ -118,12 +122,27 @@ pub fn fly(mission: &Mission, plan: &Plan, truth: &WindField) -> Result<Flight, 
             (reports, None)
         }
     };
-    let points_total = tours.iter().map(|t| t.points.len()).sum();
-    let points_inspected = tours
+    // Points are the mission's, not the plan's: a (saved) plan that leaves one out or visits
+    // one twice does not make a flight succeed.
+    let names: Vec<&str> = match &mission.task {
+        Task::Inspect(points) | Task::Waypoints(points) => {
+            points.iter().map(|p| p.name.as_str()).collect()
+        }
+        Task::Track(_) => Vec::new(),
+    };
+    let done = |name: &str| {
+        tours
+            .iter()
+            .flat_map(|t| &t.points)
+            .any(|p| p.name == name && p.counts())
+    };
+    let points_total = names.len();
+    let points_inspected = names.iter().filter(|n| done(n)).count();
+    let unvisited: Vec<String> = names
         .iter()
-        .flat_map(|t| &t.points)
-        .filter(|p| p.counts())
-        .count();
+        .filter(|n| !tours.iter().flat_map(|t| &t.points).any(|p| p.name == **n))
+        .map(|n| n.to_string())
+        .collect();
     let collision = ctx.min_clearance_m.is_some_and(|c| c <= 0.0);
     let within_endurance = tours
         .iter()
@@ -133,6 +152,7 @@ pub fn fly(mission: &Mission, plan: &Plan, truth: &WindField) -> Result<Flight, 
         success: points_inspected == points_total && !collision && within_endurance,
         points_inspected,
         points_total,
+        unvisited,
         max_position_error_m: ctx.errors.max_m,
         rms_position_error_m: ctx.errors.rms_m(),
         periodic_updates: tours.iter().map(|t| t.periodic_updates).sum(),
@@ -313,9 +333,10 @@ fn fly_track(
     reference: &TrackReference,
 ) -> Result<(), FlightError> {
     let dt = v.control_period_s();
-    let steps = (reference.duration_s() / dt).round() as usize;
+    let end = reference.duration_s();
+    let steps = (end / dt - 1e-9).ceil().max(0.0) as usize;
     for k in 0..=steps {
-        let t = k as f64 * dt;
+        let t = (k as f64 * dt).min(end);
         let r = reference.at(t);
         let measured = ctx.measure(v, t);
         let control = v.last_control();
@@ -329,7 +350,8 @@ fn fly_track(
         })?;
         if k < steps {
             let known = ctx.forecast.forecast(t, &measured.position_m);
-            v.step(t, dt, &Command::Track(r), known, ctx.truth);
+            let h = dt.min(end - t);
+            v.step(t, h, &Command::Track(r), known, ctx.truth);
         }
     }
     Ok(())
@@ -355,6 +377,23 @@ fn planner_start(mission: &Mission, measured: &Configuration, to: &Configuration
     c
 }
 
+/// The leg from the measured configuration `from` to `to` in the constant wind of `wind`.
+fn leg_problem<'a>(
+    mission: &'a Mission,
+    from: &Configuration,
+    to: &Configuration,
+    wind: &'a WindField,
+) -> LegProblem<'a> {
+    LegProblem {
+        from: planner_start(mission, from, to),
+        to: *to,
+        limits: &mission.limits,
+        wind,
+        start_s: 0.0,
+        obstacles: &mission.obstacles,
+    }
+}
+
 /// A re-plan from `from` to `to` with the wind `w` held constant (thesis 3.3.3.1).
 fn replan(
     mission: &Mission,
@@ -362,16 +401,7 @@ fn replan(
     to: &Configuration,
     w: Vector3<f64>,
 ) -> Option<Trajectory> {
-    let wind = WindField::constant(w);
-    let problem = LegProblem {
-        from: planner_start(mission, from, to),
-        to: *to,
-        limits: &mission.limits,
-        wind: &wind,
-        start_s: 0.0,
-        obstacles: &mission.obstacles,
-    };
-    geometric::plan(&problem).ok()
+    geometric::plan(&leg_problem(mission, from, to, &WindField::constant(w))).ok()
 }
 
 /// `T_c`: the fast generator's time from `from` to `to` in the constant wind `w`.
@@ -381,27 +411,28 @@ fn remaining_s(
     to: &Configuration,
     w: Vector3<f64>,
 ) -> Option<f64> {
-    let wind = WindField::constant(w);
-    let problem = LegProblem {
-        from: planner_start(mission, from, to),
-        to: *to,
-        limits: &mission.limits,
-        wind: &wind,
-        start_s: 0.0,
-        obstacles: &mission.obstacles,
-    };
-    geometric::leg_time(&problem).ok()
+    geometric::leg_time(&leg_problem(mission, from, to, &WindField::constant(w))).ok()
 }
 
-/// A loiter: one circle in the air mass through `c` at its speed and a turn rate that closes it
-/// in `duration_s` (at least half the turn-rate limit), drifting with the wind `w`.
+/// The kinematic state of a measurement.
+fn measured_state(m: &Measured) -> nalgebra::SVector<f64, 6> {
+    let c = &m.config;
+    let p = c.position_m;
+    nalgebra::SVector::<f64, 6>::new(p.x, p.y, p.z, c.path_angle_rad, c.heading_rad, c.speed_mps)
+}
+
+/// A loiter: circles to the left in the air mass through `c`, at its speed, at the turn rate
+/// that closes one circle in `duration_s` (kept between half the turn-rate limit and the
+/// limit, so a long dwell flies several tighter circles), drifting with the wind `w`.
 fn loiter(mission: &Mission, c: &Configuration, w: Vector3<f64>, duration_s: f64) -> Trajectory {
     let max_rate = mission
         .limits
         .turn_rate_radps
         .max
         .min(-mission.limits.turn_rate_radps.min);
-    let omega = (std::f64::consts::TAU / duration_s).max(0.5 * max_rate);
+    let omega = (std::f64::consts::TAU / duration_s)
+        .max(0.5 * max_rate)
+        .min(max_rate);
     let (v, chi0) = (c.speed_mps, c.heading_rad);
     let r = v / omega;
     let n = (duration_s / 0.5).ceil().max(2.0) as usize;
@@ -574,6 +605,7 @@ fn fly_tour(
             outcome: outcome.0,
             at_s: t,
             distance_m: outcome.1,
+            dwell_farthest_m: None,
         });
         // Dwell, when the point was reached.
         if outcome.0 == PointOutcome::Reached && target_node.dwell_s > 0.0 {
@@ -586,22 +618,33 @@ fn fly_tour(
                 wind: PlanningWind::Constant(w),
             };
             v.reset_virtual(&measured.config);
+            let mut farthest = 0.0f64;
             while t < until - 1e-9 {
                 let measured = ctx.measure(&v, t);
-                let command = if hovers {
-                    Command::Hold {
+                farthest = farthest.max((measured.position_m - target.position_m).norm());
+                let (command, r) = if hovers {
+                    let mut state = measured_state(&measured);
+                    state.fixed_rows_mut::<3>(0).copy_from(&target.position_m);
+                    let hold = crate::control::rclf::Reference {
+                        state,
+                        rates: nalgebra::SVector::zeros(),
+                        ground_velocity_mps: Vector3::zeros(),
+                    };
+                    let command = Command::Hold {
                         position_m: target.position_m,
                         yaw_rad: target.heading_rad,
-                    }
+                    };
+                    (command, hold)
                 } else {
-                    Command::Track(circle.at(t))
+                    let r = circle.at(t);
+                    (Command::Track(r), r)
                 };
                 let control = v.last_control();
                 ctx.observe(Instant {
                     t,
                     tour: k,
                     measured,
-                    reference: None,
+                    reference: Some(&r),
                     control: [control[0], control[1], control[2]],
                     dwelling: true,
                 })?;
@@ -611,6 +654,13 @@ fn fly_tour(
             }
             let measured = ctx.measure(&v, t);
             v.reset_virtual(&measured.config);
+            if let Some(p) = points.last_mut() {
+                p.dwell_farthest_m = Some(farthest);
+                // A hover that drifted off the point did not inspect it.
+                if hovers && farthest > DWELL_DRIFT_TOLERANCES * tol {
+                    p.outcome = PointOutcome::Missed;
+                }
+            }
         }
         if outcome.0 != PointOutcome::Reached && plan.nodes[leg.to].role == NodeRole::Base {
             // The base was not reached: the tour ends where the vehicle is.
@@ -620,20 +670,20 @@ fn fly_tour(
         }
     }
     let flown_s = t - start_s;
-    // The base's return is not an inspection: only points other than the base count.
+    // The base's return is not an inspection: its outcome says whether the tour came back.
+    let mut back = true;
     let points: Vec<PointReport> = points
         .into_iter()
         .zip(tour.legs.iter())
-        .filter(|(_, leg)| plan.nodes[leg.to].role != NodeRole::Base)
-        .map(|(p, _)| p)
+        .filter_map(|(p, leg)| {
+            if plan.nodes[leg.to].role == NodeRole::Base {
+                back = p.outcome == PointOutcome::Reached;
+                None
+            } else {
+                Some(p)
+            }
+        })
         .collect();
-    let back = match tour.legs.last() {
-        Some(l) if plan.nodes[l.to].role == NodeRole::Base => {
-            let home = plan.nodes[l.to].config.position_m;
-            (ctx.measure(&v, t).position_m - home).norm() <= tol
-        }
-        _ => true,
-    };
     let report = TourReport {
         planned_s: tour.flight_time_s,
         flown_s,

@@ -44,12 +44,6 @@ pub enum UpdateKind {
     Temporal,
 }
 
-impl UpdateKind {
-    pub fn is_anticipated(self) -> bool {
-        self != UpdateKind::Periodic
-    }
-}
-
 /// The supervisor's clock and the last update's prediction.
 #[derive(Debug, Clone)]
 pub struct Supervisor {
