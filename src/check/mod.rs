@@ -165,9 +165,9 @@ mod tests {
     #[test]
     fn independent_errors_are_all_reported() {
         let src = VIADUCT
-            .replace("mass 1.6 kg", "mass 1.6 m")
+            .replace("mass      1.6 kg", "mass      1.6 m")
             .replace("speed 0.5 m/s dwell 60 s", "speed 9 m/s dwell 60 s")
-            .replace("seed 7", "seed 7.5")
+            .replace("seed         7", "seed         7.5")
             .replace("clearance 2 m", "clearance -2 m");
         let mut c = codes(&src);
         c.sort();
