@@ -8,7 +8,7 @@
 //! `leg_time` on all 272 ordered pairs of its 17 nodes (3D, 2 m/s wind, six obstacles, 64
 //! pairs blocked), one after the other on one core (the matrix itself runs them on rayon).
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, Criterion, Throughput};
 use missionc::ir::{Configuration, Interval, Limits, Obstacles};
 use missionc::plan::geometric::{leg_time_with, plan, Options};
 use missionc::plan::LegProblem;
@@ -49,7 +49,8 @@ fn pairs(n: usize) -> Vec<(Configuration, Configuration)> {
         .collect()
 }
 
-fn bench_legs(c: &mut Criterion) {
+/// The peer's S3 limits, calm air, no obstacles.
+fn calm_planar() -> (Limits, WindField, Obstacles) {
     let limits = Limits {
         speed_mps: Interval {
             min: 0.01,
@@ -71,6 +72,11 @@ fn bench_legs(c: &mut Criterion) {
         clearance_m: 0.0,
         items: Vec::new(),
     };
+    (limits, wind, obstacles)
+}
+
+fn bench_legs(c: &mut Criterion) {
+    let (limits, wind, obstacles) = calm_planar();
     let legs = pairs(1000);
     let problem = |(from, to): &(Configuration, Configuration)| LegProblem {
         from: *from,
@@ -159,4 +165,34 @@ fn bench_bridge_matrix(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench_legs, bench_bridge_matrix);
-criterion_main!(benches);
+
+/// `GEOMETRIC_PASSES=n` runs `leg_time` n times over the 1000 pairs (Appendix A turns) and
+/// exits without criterion: a fixed workload for instruction counts, immune to the machine's
+/// load (`valgrind --tool=callgrind target/release/deps/geometric-* ` with the variable set;
+/// legs = 1000 n).
+fn main() {
+    if let Some(passes) = std::env::var("GEOMETRIC_PASSES")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
+        let (limits, wind, obstacles) = calm_planar();
+        let legs = pairs(1000);
+        let options = Options::default();
+        for _ in 0..passes {
+            for (from, to) in &legs {
+                let problem = LegProblem {
+                    from: *from,
+                    to: *to,
+                    limits: &limits,
+                    wind: &wind,
+                    start_s: 0.0,
+                    obstacles: &obstacles,
+                };
+                let _ = black_box(leg_time_with(black_box(&problem), &options));
+            }
+        }
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -14,12 +14,12 @@
 //! along(theta) = cos(psi) (P2 - P1).x + sin(psi) (P2 - P1).y >= 0.
 //! ```
 //! The roots of `cross` are bracketed on a grid of theta in [0, 2 pi] (skipping the jumps of phi
-//! when it wraps) and refined by the Illinois method; each gives a leg whose straight segment is
+//! when it wraps) and refined by Newton's method (safeguarded by bisection); each gives a leg whose straight segment is
 //! Appendix B's profile from the speed at `P1` to the speed at `P2` (when it is long enough).
 
 use super::path::{Path2, State2};
 use super::straight;
-use super::turn::{direction_of_turn, Ramp, Spiral};
+use super::turn::{direction_of_turn_sc, Ramp, Spiral};
 use super::Envelope;
 use std::f64::consts::TAU;
 
@@ -57,8 +57,10 @@ impl Default for Search {
 /// The fastest spiral-tangent-spiral leg from `q0` to `qf`, or `None` when no combination has a
 /// common tangent long enough for its speed change.
 pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Option<Path2> {
-    let s1 = direction_of_turn(q0, (qf[0], qf[1]));
-    let s2 = direction_of_turn(qf, (q0[0], q0[1]));
+    // The anchors' (sin, cos), shared by the direction of turn and every spiral built there.
+    let (sc0, scf) = (q0[2].sin_cos(), qf[2].sin_cos());
+    let s1 = direction_of_turn_sc(q0, sc0, (qf[0], qf[1]));
+    let s2 = direction_of_turn_sc(qf, scf, (q0[0], q0[1]));
     let pairs = [(s1, s2), (s1, -s2), (-s1, s2), (-s1, -s2)];
     let n_pairs = if search.all_turn_pairs { 4 } else { 1 };
     let rate = |s: f64| {
@@ -69,41 +71,47 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
         }
     };
     let mut best: Option<(f64, Path2)> = None;
-    let mut family = 0;
-    let windings = search.extra_windings.min(1) as usize + 1;
-    // Whether the families `family .. family + n` include the one searched for (if any): the
-    // spirals of a block are built only when they are searched.
-    let wanted = |family: usize, n: usize| {
-        search
-            .family
-            .is_none_or(|f| (family..family + n).contains(&f))
+    let windings = search.extra_windings.min(1) + 1;
+    let n_ramps = RAMPS.len() as u32;
+    // Family index of (pair, r1, r2, winding), as numbered in [`FAMILIES`].
+    let index = |pair: usize, r1: usize, r2: usize, m: u32| {
+        ((pair * RAMPS.len() + r1) * RAMPS.len() + r2) * windings as usize + m as usize
     };
-    for &(d1, d2) in &pairs[..n_pairs] {
-        for r1 in RAMPS {
-            if !wanted(family, RAMPS.len() * windings) {
-                family += RAMPS.len() * windings;
+    let wanted = |pair: usize, r1: usize, r2: usize, m: u32| {
+        search.family.is_none_or(|f| f == index(pair, r1, r2, m))
+    };
+    // One buffer for the grids of every initial spiral.
+    let mut grid_buf = [(0.0, (0.0, 0.0), (0.0, 0.0, 0.0)); MAX_GRID + 1];
+    // Every winding 0 first: the extra full turn of winding 1 makes those legs slow, and a
+    // good best leg lets the bounds below skip most of them.
+    for m in 0..windings {
+        for (pair, &(d1, d2)) in pairs[..n_pairs].iter().enumerate() {
+            if !conditioned(env, rate(d1)) || !conditioned(env, rate(d2)) {
                 continue;
             }
-            let si = Spiral::initial(env, q0, rate(d1), r1);
-            // The initial spiral's grid points are shared by every final spiral.
-            let grid = initial_grid(&si, q0[2], d1, search.grid);
-            for r2 in RAMPS {
-                if !wanted(family, windings) {
-                    family += windings;
+            // The final spirals of this pair, built once (on first use).
+            let mut finals: [Option<Spiral>; RAMPS.len()] = [None; RAMPS.len()];
+            for (i1, r1) in RAMPS.into_iter().enumerate() {
+                if !(0..n_ramps).any(|i2| wanted(pair, i1, i2 as usize, m)) {
                     continue;
                 }
-                let sf = Spiral::terminal(env, qf, rate(d2), r2);
-                for m in 0..=search.extra_windings.min(1) {
-                    family += 1;
-                    if search.family.is_some_and(|f| f != family - 1) {
+                let si = Spiral::with_anchor_sc(env, q0, sc0, rate(d1), r1, 1.0);
+                // The initial spiral's grid points, shared by every final spiral (built when
+                // one of them is searched).
+                let mut grid: Option<&[GridPoint]> = None;
+                for (i2, r2) in RAMPS.into_iter().enumerate() {
+                    if !wanted(pair, i1, i2, m) {
                         continue;
                     }
                     // A winding adds at least a full final turn: no need to try it when that
                     // alone is slower than the best leg so far.
-                    let loop_s = TAU * f64::from(m) / sf.turn_rate_radps().abs();
+                    let loop_s = TAU * f64::from(m) / rate(d2).abs();
                     if best.as_ref().is_some_and(|(t, _)| loop_s >= *t) {
                         continue;
                     }
+                    let sf = *finals[i2].get_or_insert_with(|| {
+                        Spiral::with_anchor_sc(env, qf, scf, rate(d2), r2, -1.0)
+                    });
                     let tangent = Tangent {
                         si: &si,
                         sf: &sf,
@@ -119,12 +127,31 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
                     {
                         continue;
                     }
-                    combination(env, &tangent, &grid, &mut best);
+                    let points = match grid {
+                        Some(points) => points,
+                        None => initial_grid(&si, sc0, d1, search.grid, &mut grid_buf),
+                    };
+                    grid = Some(points);
+                    combination(env, &tangent, points, &mut best);
                 }
             }
         }
     }
     best.map(|(_, p)| p)
+}
+
+/// Largest size of a spiral's closed-form terms, m: `V_max / |w| + |a| / w^2`.
+const MAX_TERM_M: f64 = 5e6;
+
+/// Whether spirals at turn rate `w` can be evaluated to the boundary tolerance (1e-6 m): the
+/// closed form (3.78) subtracts terms of size `V / |w|` and `|a| / w^2`, so its rounding error
+/// is a few ulps of them (8 ulps of 5e6 m is 9e-9 m). A turn rate near 0 (a nearly straight
+/// "turn") fails this and is not used; the other direction still is.
+fn conditioned(env: &Envelope, w: f64) -> bool {
+    let inv = 1.0 / w.abs();
+    let accel = env.accel_up_mps2.max(-env.accel_down_mps2);
+    let size = env.speed_max_mps * inv + accel * inv * inv;
+    size.is_finite() && size <= MAX_TERM_M
 }
 
 /// `x mod 2 pi` in [0, 2 pi) without `fmod` for the moderate angles met here (a few turns).
@@ -234,92 +261,119 @@ const MAX_GRID: usize = 64;
 /// One grid point of an initial spiral: theta, (sin, cos) of psi, and the free end (x, y, V).
 type GridPoint = (f64, (f64, f64), (f64, f64, f64));
 
-/// The initial spiral at `grid` + 1 angles evenly spaced over [0, 2 pi]. psi advances by
+/// The initial spiral at `grid` + 1 angles evenly spaced over [0, 2 pi] (written into
+/// `points`, which is returned cut to them). psi advances by
 /// `s1 * step` per point: (sin, cos) are rotated instead of recomputed (64 rotations drift by
 /// ~1e-14, and roots are refined with exact sines anyway).
-fn initial_grid(
+fn initial_grid<'a>(
     si: &Spiral,
-    chi0: f64,
+    chi0_sc: (f64, f64),
     s1: f64,
     grid: usize,
-) -> ([GridPoint; MAX_GRID + 1], usize) {
+    points: &'a mut [GridPoint; MAX_GRID + 1],
+) -> &'a [GridPoint] {
     let n = grid.clamp(2, MAX_GRID);
     let step = TAU / n as f64;
     let inv_w1 = 1.0 / si.turn_rate_radps().abs();
     let (ds, dc) = (s1 * step).sin_cos();
-    let mut sc = chi0.sin_cos();
-    let mut points = [(0.0, (0.0, 0.0), (0.0, 0.0, 0.0)); MAX_GRID + 1];
+    let mut sc = chi0_sc;
     for (j, point) in points.iter_mut().enumerate().take(n + 1) {
         let theta = step * j as f64;
         *point = (theta, sc, si.free_end_fast(theta * inv_w1, sc.0, sc.1));
         sc = (sc.0 * dc + sc.1 * ds, sc.1 * dc - sc.0 * ds);
     }
-    (points, n)
+    &points[..=n]
 }
 
 fn combination(
     env: &Envelope,
     tangent: &Tangent,
-    (points, n): &([GridPoint; MAX_GRID + 1], usize),
+    points: &[GridPoint],
     best: &mut Option<(f64, Path2)>,
 ) {
+    let w2 = tangent.sf.turn_rate_radps().abs();
+    // phi at a grid point: cheap (no free end), as `At::phi`.
+    let phi_at = |theta: f64| tangent.times(theta).1 * w2;
     let (mut prev_theta, sc, p1) = points[0];
-    let mut prev = tangent.at_p1(prev_theta, sc, p1);
-    if prev.cross == 0.0 {
+    let first = tangent.at_p1(prev_theta, sc, p1);
+    if first.cross == 0.0 {
         finish(env, tangent, 0.0, best);
     }
+    // The tangent equation at the previous grid point, when evaluated.
+    let mut prev = Some(first);
+    let mut prev_phi = first.phi;
     // t1 = theta / |w1| alone bounds the leg's time: beyond theta_max no bracket can win.
     let theta_max = best.as_ref().map_or(f64::INFINITY, |(t, _)| {
         t * tangent.si.turn_rate_radps().abs()
     });
-    for &(theta, sc, p1) in &points[1..=*n] {
+    for (j, &(theta, sc, p1)) in points.iter().enumerate().skip(1) {
         if prev_theta > theta_max {
             break;
         }
-        let cur = tangent.at_p1(theta, sc, p1);
+        let phi = phi_at(theta);
         // phi is continuous between grid points unless it wrapped (a jump of about 2 pi).
-        let continuous = (cur.phi - prev.phi).abs() < std::f64::consts::PI;
+        let continuous = (phi - prev_phi).abs() < std::f64::consts::PI;
         // t1 + t2 is linear in theta between grid points (phi continuous), so its smaller end
-        // value bounds every leg from this bracket from below: skip brackets that cannot win.
-        let turns_s = (prev_theta * tangent.inv_w1 + prev.phi * tangent.inv_w2)
-            .min(theta * tangent.inv_w1 + cur.phi * tangent.inv_w2);
+        // value bounds every leg from this bracket from below: skip brackets that cannot win
+        // without evaluating the tangent equation (the free ends) there.
+        let turns_s = (prev_theta * tangent.inv_w1 + prev_phi * tangent.inv_w2)
+            .min(theta * tangent.inv_w1 + phi * tangent.inv_w2);
         let promising = best.as_ref().is_none_or(|(t, _)| turns_s < *t);
-        if promising && continuous && (cur.cross == 0.0 || prev.cross * cur.cross < 0.0) {
+        if !(promising && continuous) {
+            (prev, prev_phi, prev_theta) = (None, phi, theta);
+            continue;
+        }
+        let before = match prev {
+            Some(at) => at,
+            None => {
+                let (t, sc, p1) = points[j - 1];
+                tangent.at_p1(t, sc, p1)
+            }
+        };
+        let cur = tangent.at_p1(theta, sc, p1);
+        if cur.cross == 0.0 || before.cross * cur.cross < 0.0 {
             // Only tangents flown forward are legs; a root whose ends both point backward
             // cannot be one.
-            if cur.along >= 0.0 || prev.along >= 0.0 {
-                let root = illinois(tangent, prev_theta, prev.cross, theta, cur.cross);
+            if cur.along >= 0.0 || before.along >= 0.0 {
+                let root = refine(tangent, prev_theta, before.cross, theta, cur.cross);
                 finish(env, tangent, root, best);
             }
         }
-        prev = cur;
-        prev_theta = theta;
+        (prev, prev_phi, prev_theta) = (Some(cur), cur.phi, theta);
     }
 }
 
-/// Illinois regula falsi on `cross` over a bracket `[a, b]` (opposite signs or a zero end),
-/// to a cross-track residual of 1e-10 m (the miss at the target; the boundary tolerance is
-/// 1e-6 m).
-fn illinois(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, mut fb: f64) -> f64 {
-    for _ in 0..100 {
-        if fb == 0.0 || fb.abs() < 1e-10 || (b - a).abs() <= 1e-15 * (1.0 + b.abs()) {
-            return b;
-        }
-        let c = b - fb * (b - a) / (fb - fa);
-        let c = if c.is_finite() && c > a.min(b) && c < a.max(b) {
-            c
-        } else {
-            0.5 * (a + b)
-        };
-        let fc = tangent.at(c).0.cross;
-        if fc * fb < 0.0 {
-            (a, fa) = (b, fb);
-        } else {
-            fa *= 0.5;
-        }
-        (b, fb) = (c, fc);
+/// A root of `cross` in a bracket `[a, b]` (opposite signs or a zero end), to a cross-track
+/// residual of 1e-10 m (the miss at the target; the boundary tolerance is 1e-6 m), by Newton's
+/// method safeguarded by bisection. The derivative is free: the free ends move along the
+/// tangent's heading as theta changes (dP1/dtheta = V1 (cos psi, sin psi) / |w1|, and P2 the
+/// same with V2 / |w2|), so only the rotation of the heading changes `cross`:
+/// `d cross / d theta = -s1 along` (derived from the definitions in the module header).
+fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f64 {
+    if fb == 0.0 || fb.abs() < 1e-10 {
+        return b;
     }
-    b
+    // The first point: regula falsi.
+    let mut x = b - fb * (b - a) / (fb - fa);
+    for _ in 0..100 {
+        if !(x.is_finite() && x > a.min(b) && x < a.max(b)) {
+            x = 0.5 * (a + b);
+        }
+        let f = tangent.at(x).0;
+        if f.cross == 0.0 || f.cross.abs() < 1e-10 {
+            return x;
+        }
+        if f.cross * fa < 0.0 {
+            b = x;
+        } else {
+            (a, fa) = (x, f.cross);
+        }
+        if (b - a).abs() <= 1e-15 * (1.0 + b.abs()) {
+            return x;
+        }
+        x -= f.cross / (-tangent.s1() * f.along);
+    }
+    x
 }
 
 /// Builds the leg of a tangent root and keeps it if it is the fastest so far.

@@ -13,7 +13,11 @@ use super::Envelope;
 /// heading, x_N to the right), a rotation by theta = 3 pi / 2 + chi (A.6):
 /// `x_N = cos(theta) dx + sin(theta) dy = sin(chi) dx - cos(chi) dy`; positive means right.
 pub fn direction_of_turn(from: &State2, target_xy: (f64, f64)) -> f64 {
-    let (s, c) = from[2].sin_cos();
+    direction_of_turn_sc(from, from[2].sin_cos(), target_xy)
+}
+
+/// [`direction_of_turn`] given the (sin, cos) of `from`'s heading.
+pub fn direction_of_turn_sc(from: &State2, (s, c): (f64, f64), target_xy: (f64, f64)) -> f64 {
     let x_n = s * (target_xy.0 - from[0]) - c * (target_xy.1 - from[1]);
     if x_n > 0.0 {
         -1.0
@@ -56,15 +60,35 @@ pub struct Spiral {
 impl Spiral {
     /// The initial spiral S_i from `q0`, turning at `turn_rate_radps`, ramping toward `ramp`.
     pub fn initial(env: &Envelope, q0: &State2, turn_rate_radps: f64, ramp: Ramp) -> Self {
-        Self::build(env, q0, turn_rate_radps, ramp, 1.0)
+        Self::build(env, q0, q0[2].sin_cos(), turn_rate_radps, ramp, 1.0)
     }
 
     /// The final spiral S_f into `qf`: flown forward it starts at the bound and ramps to V_f.
     pub fn terminal(env: &Envelope, qf: &State2, turn_rate_radps: f64, ramp: Ramp) -> Self {
-        Self::build(env, qf, turn_rate_radps, ramp, -1.0)
+        Self::build(env, qf, qf[2].sin_cos(), turn_rate_radps, ramp, -1.0)
     }
 
-    fn build(env: &Envelope, anchor: &State2, w: f64, ramp: Ramp, sense: f64) -> Self {
+    /// [`Self::initial`] (`sense` +1) or [`Self::terminal`] (-1) given the (sin, cos) of the
+    /// anchor's heading: the search builds several spirals at one anchor.
+    pub fn with_anchor_sc(
+        env: &Envelope,
+        anchor: &State2,
+        anchor_sc: (f64, f64),
+        w: f64,
+        ramp: Ramp,
+        sense: f64,
+    ) -> Self {
+        Self::build(env, anchor, anchor_sc, w, ramp, sense)
+    }
+
+    fn build(
+        env: &Envelope,
+        anchor: &State2,
+        anchor_sc: (f64, f64),
+        w: f64,
+        ramp: Ramp,
+        sense: f64,
+    ) -> Self {
         let bound = match ramp {
             Ramp::Fast => env.speed_max_mps,
             Ramp::Slow => env.speed_min_mps,
@@ -81,19 +105,26 @@ impl Spiral {
             0.0
         };
         let ramp_s = if accel == 0.0 { 0.0 } else { dv / accel };
-        let piece = Piece::new(ramp_s, w, accel);
-        let knee = propagate(anchor, &piece, sense * ramp_s);
-        Spiral {
+        let mut spiral = Spiral {
             anchor: *anchor,
             turn_rate_radps: w,
             accel_mps2: accel,
             ramp_s,
-            knee,
+            knee: *anchor,
             sense,
-            anchor_sc: anchor[2].sin_cos(),
-            knee_sc: knee[2].sin_cos(),
+            anchor_sc,
+            knee_sc: anchor_sc,
             inv_w: 1.0 / w,
+        };
+        if ramp_s > 0.0 {
+            // The knee by the closed form from the anchor (one sin_cos, for its heading).
+            let chi = anchor[2] + w * sense * ramp_s;
+            let sc = chi.sin_cos();
+            let (x, y, v) = spiral.free_end_fast(ramp_s, sc.0, sc.1);
+            spiral.knee = [x, y, chi, v];
+            spiral.knee_sc = sc;
         }
+        spiral
     }
 
     pub fn turn_rate_radps(&self) -> f64 {
