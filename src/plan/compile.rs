@@ -298,49 +298,29 @@ pub(crate) fn fly_tour(
     start_s: f64,
     on_failure: OnCollocationFailure,
 ) -> Result<Tour, PlanError> {
+    fly_tour_with(nodes, order, start_s, |from, to, clock_s| {
+        plan_leg(mission, nodes, wind, from, to, clock_s, on_failure)
+    })
+}
+
+/// [`fly_tour`] with the legs given by `leg(from, to, start_s)` (e.g. solved beforehand).
+pub(crate) fn fly_tour_with(
+    nodes: &[PlanNode],
+    order: &[usize],
+    start_s: f64,
+    mut leg: impl FnMut(usize, usize, f64) -> Result<(TrajectoryMethod, Trajectory), PlanError>,
+) -> Result<Tour, PlanError> {
     let mut legs = Vec::with_capacity(order.len().saturating_sub(1));
     let mut clock_s = start_s;
     for w in order.windows(2) {
         let (from, to) = (w[0], w[1]);
-        let problem = LegProblem {
-            from: nodes[from].config,
-            to: nodes[to].config,
-            limits: &mission.limits,
-            wind,
-            start_s: clock_s,
-            obstacles: &mission.obstacles,
-        };
-        let leg_error = |source| PlanError::Leg {
-            from: nodes[from].name.clone(),
-            to: nodes[to].name.clone(),
-            source,
-        };
-        let fast = geometric::plan(&problem);
-        let (method, trajectory) = match (mission.planner.trajectory, on_failure) {
-            (TrajectoryMethod::Fast, _) => (
-                TrajectoryMethod::Fast,
-                fast.map_err(|e| leg_error(LegFailure::Fast(e)))?,
-            ),
-            // Warm-started from the fast leg when there is one (collocation falls back to its
-            // own straight-line guess otherwise).
-            (TrajectoryMethod::Optimal, OnCollocationFailure::Fail) => (
-                TrajectoryMethod::Optimal,
-                optimal_leg(&problem, mission, fast.as_ref().ok())
-                    .map_err(|e| leg_error(LegFailure::Optimal(Box::new(e))))?,
-            ),
-            (TrajectoryMethod::Optimal, OnCollocationFailure::KeepFast) => {
-                let fast = fast.map_err(|e| leg_error(LegFailure::Fast(e)))?;
-                match optimal_leg(&problem, mission, Some(&fast)) {
-                    Ok(t) => (TrajectoryMethod::Optimal, t),
-                    Err(_) => (TrajectoryMethod::Fast, fast),
-                }
-            }
-        };
+        let (method, trajectory) = leg(from, to, clock_s)?;
+        let start_s = clock_s;
         clock_s += trajectory.duration_s() + nodes[to].dwell_s;
         legs.push(Leg {
             from,
             to,
-            start_s: problem.start_s,
+            start_s,
             method,
             trajectory,
         });
@@ -349,6 +329,53 @@ pub(crate) fn fly_tour(
         nodes: order.to_vec(),
         legs,
         flight_time_s: clock_s - start_s,
+    })
+}
+
+/// One leg from `nodes[from]` at mission time `start_s` to `nodes[to]`, by the mission's
+/// method (a pure function of its arguments).
+pub(crate) fn plan_leg(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    wind: &WindField,
+    from: usize,
+    to: usize,
+    start_s: f64,
+    on_failure: OnCollocationFailure,
+) -> Result<(TrajectoryMethod, Trajectory), PlanError> {
+    let problem = LegProblem {
+        from: nodes[from].config,
+        to: nodes[to].config,
+        limits: &mission.limits,
+        wind,
+        start_s,
+        obstacles: &mission.obstacles,
+    };
+    let leg_error = |source| PlanError::Leg {
+        from: nodes[from].name.clone(),
+        to: nodes[to].name.clone(),
+        source,
+    };
+    let fast = geometric::plan(&problem);
+    Ok(match (mission.planner.trajectory, on_failure) {
+        (TrajectoryMethod::Fast, _) => (
+            TrajectoryMethod::Fast,
+            fast.map_err(|e| leg_error(LegFailure::Fast(e)))?,
+        ),
+        // Warm-started from the fast leg when there is one (collocation falls back to its
+        // own straight-line guess otherwise).
+        (TrajectoryMethod::Optimal, OnCollocationFailure::Fail) => (
+            TrajectoryMethod::Optimal,
+            optimal_leg(&problem, mission, fast.as_ref().ok())
+                .map_err(|e| leg_error(LegFailure::Optimal(Box::new(e))))?,
+        ),
+        (TrajectoryMethod::Optimal, OnCollocationFailure::KeepFast) => {
+            let fast = fast.map_err(|e| leg_error(LegFailure::Fast(e)))?;
+            match optimal_leg(&problem, mission, Some(&fast)) {
+                Ok(t) => (TrajectoryMethod::Optimal, t),
+                Err(_) => (TrajectoryMethod::Fast, fast),
+            }
+        }
     })
 }
 

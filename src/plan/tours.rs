@@ -20,7 +20,13 @@
 //!    rounds, then the plan fails with the tour that does not fit. A warm-started optimum is
 //!    never slower than its fast leg, so the usual outcome is one round.
 
-use super::compile::{fly_tour, NodeRole, OnCollocationFailure, PlanError, PlanNode, Tour};
+use super::compile::{
+    fly_tour, fly_tour_with, plan_leg, NodeRole, OnCollocationFailure, PlanError, PlanNode, Tour,
+};
+use super::Trajectory;
+use crate::ir::TrajectoryMethod;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
 use super::matrix::{self, TravelTimes};
 use crate::ir::Mission;
 use crate::route;
@@ -43,9 +49,10 @@ pub fn inspection_tours(
     let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
     let endurance = mission.vehicle.endurance_s.unwrap_or(f64::INFINITY);
     let mut round = 1;
+    let mut cache = Legs::new();
     loop {
         let routes = route_points(mission, nodes, &travel)?;
-        let tours = fly_tours(mission, nodes, wind, &routes)?;
+        let tours = fly_tours(mission, nodes, wind, &routes, &mut cache)?;
         // The endurance holds up to rounding of sums of ~1e3 s terms.
         let Some(over) = tours
             .iter()
@@ -142,31 +149,88 @@ fn route_points(
     Ok(solution.routes)
 }
 
+/// Legs already planned, by (from, to), for a forecast that does not change in time.
+type Legs = BTreeMap<(usize, usize), Result<(TrajectoryMethod, Trajectory), PlanError>>;
+
 /// Plans every leg of the tours in time order (module doc, 3 and 4).
+///
+/// When the forecast never switches (one steady segment from time 0), a leg does not depend on
+/// its start time: every leg of the routes not yet in `cache` is then planned at once, in
+/// parallel (rayon; each leg a pure function of its nodes, so the plan is the same as one after
+/// the other), and kept for the next refinement rounds. Otherwise legs are planned in order,
+/// each with the forecast of its start time.
 fn fly_tours(
     mission: &Mission,
     nodes: &[PlanNode],
     wind: &WindField,
     routes: &[Vec<usize>],
+    cache: &mut Legs,
 ) -> Result<Vec<Tour>, PlanError> {
+    let orders: Vec<Vec<usize>> = routes
+        .iter()
+        .map(|r| {
+            std::iter::once(0)
+                .chain(r.iter().copied())
+                .chain(std::iter::once(0))
+                .collect()
+        })
+        .collect();
+    let invariant = wind.switching_times().next().is_none();
+    if invariant {
+        let mut todo: Vec<(usize, usize)> = orders
+            .iter()
+            .flat_map(|o| o.windows(2).map(|w| (w[0], w[1])))
+            .filter(|arc| !cache.contains_key(arc))
+            .collect();
+        todo.sort_unstable();
+        todo.dedup();
+        let solved: Vec<_> = todo
+            .par_iter()
+            .map(|&(from, to)| {
+                let leg = plan_leg(
+                    mission,
+                    nodes,
+                    wind,
+                    from,
+                    to,
+                    0.0,
+                    OnCollocationFailure::KeepFast,
+                );
+                ((from, to), leg)
+            })
+            .collect();
+        cache.extend(solved);
+    }
     let mut clock_s = 0.0;
     let mut tours = Vec::with_capacity(routes.len());
-    for (k, r) in routes.iter().enumerate() {
+    for (k, order) in orders.iter().enumerate() {
         if k > 0 {
             clock_s += mission.vehicle.turnaround_s;
         }
-        let order: Vec<usize> = std::iter::once(0)
-            .chain(r.iter().copied())
-            .chain(std::iter::once(0))
-            .collect();
-        let tour = fly_tour(
-            mission,
-            nodes,
-            wind,
-            &order,
-            clock_s,
-            OnCollocationFailure::KeepFast,
-        )?;
+        let tour = if invariant {
+            fly_tour_with(nodes, order, clock_s, |from, to, _| {
+                cache.get(&(from, to)).cloned().unwrap_or_else(|| {
+                    plan_leg(
+                        mission,
+                        nodes,
+                        wind,
+                        from,
+                        to,
+                        0.0,
+                        OnCollocationFailure::KeepFast,
+                    )
+                })
+            })?
+        } else {
+            fly_tour(
+                mission,
+                nodes,
+                wind,
+                order,
+                clock_s,
+                OnCollocationFailure::KeepFast,
+            )?
+        };
         clock_s += tour.flight_time_s;
         tours.push(tour);
     }

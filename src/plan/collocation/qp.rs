@@ -9,8 +9,9 @@
 //! ```
 //!
 //! The sparsity of P and A is the same at every iteration: the solver is set up once and its
-//! data updated in place (clarabel's `update_P/A/b`, which requires presolve and
-//! zero-dropping off).
+//! data updated in place (clarabel's `update_P/q/A/b`, which requires presolve and
+//! zero-dropping off); q too, since the elastic penalty `mu` changes between
+//! iterations.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -123,12 +124,14 @@ impl Subproblem {
         ]
     }
 
-    /// Solves with the current P, A and b.
+    /// Solves with the current P, q, A and b (q carries the elastic penalty, which the SQP
+    /// raises).
     pub(crate) fn solve(&mut self) -> Result<Step, QpFailure> {
         let updated = match self.solver.as_mut() {
             Some(s) => s
                 .update_P(&self.p.csc.nzval)
                 .and_then(|_| s.update_A(&self.a.csc.nzval))
+                .and_then(|_| s.update_q(&self.q))
                 .and_then(|_| s.update_b(&self.b))
                 .is_ok(),
             None => false,
