@@ -23,14 +23,14 @@
 use super::compile::{
     fly_tour, fly_tour_with, plan_leg, NodeRole, OnCollocationFailure, PlanError, PlanNode, Tour,
 };
-use super::Trajectory;
-use crate::ir::TrajectoryMethod;
-use rayon::prelude::*;
-use std::collections::BTreeMap;
 use super::matrix::{self, TravelTimes};
+use super::Trajectory;
 use crate::ir::Mission;
+use crate::ir::TrajectoryMethod;
 use crate::route;
 use crate::wind::WindField;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
 
 /// Genetic iterations of the routing search (deterministic for a seed).
 pub const ROUTING_ITERATIONS: u64 = 5_000;

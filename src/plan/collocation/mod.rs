@@ -290,7 +290,19 @@ pub fn solve(
                         best = Some(s);
                     }
                 }
-                Err(e) => last_error = Some(e),
+                // The error reported: a re-integration miss if any winding had one (a finer
+                // grid may cure it: `plan::compile` doubles N on it), else the first in the
+                // order tried (the shortest turn first).
+                Err(e) => {
+                    let miss =
+                        |e: &CollocationError| matches!(e, CollocationError::Reintegration { .. });
+                    if last_error
+                        .as_ref()
+                        .is_none_or(|l: &CollocationError| miss(&e) && !miss(l))
+                    {
+                        last_error = Some(e);
+                    }
+                }
             }
         }
         if let Some(mut s) = best {
