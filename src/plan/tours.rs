@@ -21,12 +21,17 @@
 //!    never slower than its fast leg, so the usual outcome is one round.
 
 use super::compile::{
-    fly_tour, NodeRole, OnCollocationFailure, PlanError, PlanNode, Progress, Stage, Tour,
+    fly_tour, fly_tour_with, plan_leg, NodeRole, OnCollocationFailure, PlanError, PlanNode,
+    Progress, Stage, Tour,
 };
 use super::matrix::{self, TravelTimes};
+use super::Trajectory;
 use crate::ir::Mission;
+use crate::ir::TrajectoryMethod;
 use crate::route;
 use crate::wind::WindField;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
 
 /// Genetic iterations of the routing search (deterministic for a seed).
 pub const ROUTING_ITERATIONS: u64 = 5_000;
@@ -49,11 +54,12 @@ pub fn inspection_tours(
     let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
     let endurance = mission.vehicle.tour_budget_s().unwrap_or(f64::INFINITY);
     let mut round = 1;
+    let mut cache = Legs::new();
     loop {
         report(Stage::Routing, round - 1, MAX_ROUNDS);
         let routes = route_points(mission, nodes, &travel)?;
         let total: usize = routes.iter().map(|r| r.len() + 1).sum();
-        let tours = fly_tours(mission, nodes, wind, &routes, &|done| {
+        let tours = fly_tours(mission, nodes, wind, &routes, &mut cache, &|done| {
             report(Stage::Legs, done, total)
         })?;
         // The endurance holds up to rounding of sums of ~1e3 s terms.
@@ -152,34 +158,98 @@ fn route_points(
     Ok(solution.routes)
 }
 
+/// Legs already planned, by (from, to), for a forecast that does not change in time.
+type Legs = BTreeMap<(usize, usize), Result<(TrajectoryMethod, Trajectory), PlanError>>;
+
 /// Plans every leg of the tours in time order (module doc, 3 and 4).
+///
+/// When the forecast never switches (one steady segment from time 0), a leg does not depend on
+/// its start time: every leg of the routes not yet in `cache` is then planned at once, in
+/// parallel (rayon; each leg a pure function of its nodes, so the plan is the same as one after
+/// the other), and kept for the next refinement rounds. Otherwise legs are planned in order,
+/// each with the forecast of its start time.
 fn fly_tours(
     mission: &Mission,
     nodes: &[PlanNode],
     wind: &WindField,
     routes: &[Vec<usize>],
+    cache: &mut Legs,
     legs_done: &dyn Fn(usize),
 ) -> Result<Vec<Tour>, PlanError> {
+    let orders: Vec<Vec<usize>> = routes
+        .iter()
+        .map(|r| {
+            std::iter::once(0)
+                .chain(r.iter().copied())
+                .chain(std::iter::once(0))
+                .collect()
+        })
+        .collect();
+    let invariant = wind.switching_times().next().is_none();
+    if invariant {
+        let mut todo: Vec<(usize, usize)> = orders
+            .iter()
+            .flat_map(|o| o.windows(2).map(|w| (w[0], w[1])))
+            .filter(|arc| !cache.contains_key(arc))
+            .collect();
+        todo.sort_unstable();
+        todo.dedup();
+        let solved: Vec<_> = todo
+            .par_iter()
+            .map(|&(from, to)| {
+                let leg = plan_leg(
+                    mission,
+                    nodes,
+                    wind,
+                    from,
+                    to,
+                    0.0,
+                    OnCollocationFailure::KeepFast,
+                );
+                ((from, to), leg)
+            })
+            .collect();
+        cache.extend(solved);
+    }
     let mut clock_s = 0.0;
     let mut before = 0;
     let mut tours = Vec::with_capacity(routes.len());
-    for (k, r) in routes.iter().enumerate() {
+    for (k, order) in orders.iter().enumerate() {
         if k > 0 {
             clock_s += mission.vehicle.turnaround_s;
         }
-        let order: Vec<usize> = std::iter::once(0)
-            .chain(r.iter().copied())
-            .chain(std::iter::once(0))
-            .collect();
-        let tour = fly_tour(
-            mission,
-            nodes,
-            wind,
-            &order,
-            clock_s,
-            OnCollocationFailure::KeepFast,
-            &|done| legs_done(before + done),
-        )?;
+        let done = |n: usize| legs_done(before + n);
+        let tour = if invariant {
+            fly_tour_with(
+                nodes,
+                order,
+                clock_s,
+                |from, to, _| {
+                    cache.get(&(from, to)).cloned().unwrap_or_else(|| {
+                        plan_leg(
+                            mission,
+                            nodes,
+                            wind,
+                            from,
+                            to,
+                            0.0,
+                            OnCollocationFailure::KeepFast,
+                        )
+                    })
+                },
+                &done,
+            )?
+        } else {
+            fly_tour(
+                mission,
+                nodes,
+                wind,
+                order,
+                clock_s,
+                OnCollocationFailure::KeepFast,
+                &done,
+            )?
+        };
         before += tour.legs.len();
         clock_s += tour.flight_time_s;
         tours.push(tour);

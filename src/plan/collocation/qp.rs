@@ -9,8 +9,9 @@
 //! ```
 //!
 //! The sparsity of P and A is the same at every iteration: the solver is set up once and its
-//! data updated in place (clarabel's `update_P/A/b`, which requires presolve and
-//! zero-dropping off).
+//! data updated in place (clarabel's `update_P/q/A/b`, which requires presolve and
+//! zero-dropping off); q too, since the elastic penalty `mu` changes between
+//! iterations.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -98,6 +99,11 @@ fn settings() -> DefaultSettings<f64> {
         tol_gap_rel: 1e-9,
         tol_feas: 1e-9,
         max_iter: 60,
+        // Iterative refinement of each KKT solve to 1e-10 relative (clarabel's default 1e-13):
+        // a tenth of the QP tolerances above is enough, and the refinement steps were a third
+        // of the time of a plan (perf on `missionc plan missions/bridge-inspection.mission`).
+        iterative_refinement_reltol: 1e-10,
+        iterative_refinement_abstol: 1e-11,
         ..DefaultSettings::default()
     }
 }
@@ -123,12 +129,14 @@ impl Subproblem {
         ]
     }
 
-    /// Solves with the current P, A and b.
+    /// Solves with the current P, q, A and b (q carries the elastic penalty, which the SQP
+    /// raises).
     pub(crate) fn solve(&mut self) -> Result<Step, QpFailure> {
         let updated = match self.solver.as_mut() {
             Some(s) => s
                 .update_P(&self.p.csc.nzval)
                 .and_then(|_| s.update_A(&self.a.csc.nzval))
+                .and_then(|_| s.update_q(&self.q))
                 .and_then(|_| s.update_b(&self.b))
                 .is_ok(),
             None => false,
