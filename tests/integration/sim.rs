@@ -46,7 +46,10 @@ fn the_updated_planning_scenario_re_plans_after_each_wind_change() {
     // An update at least every period (1 s; the clock restarts at every update) over the
     // whole flight.
     let updates = f.report.periodic_updates + f.report.anticipated_updates;
-    assert!(updates as f64 >= f.report.tours[0].flown_s - 2.0, "{updates} updates");
+    assert!(
+        updates as f64 >= f.report.tours[0].flown_s - 2.0,
+        "{updates} updates"
+    );
     // After each wind change, the reference is recomputed within the next period with the new
     // wind, and the re-planned reference jumps: its position one record later differs from
     // where the previous reference would have been.
