@@ -127,11 +127,41 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
                 trajectory: trajectory(&leg.samples, leg.duration_s, &path)?,
             });
         }
+        // Every tour leaves the base; an inspection tour comes back to it.
+        let inspect = matches!(mission.task, Task::Inspect(_));
+        if order.first() != Some(&0) || (inspect && order.last() != Some(&0)) || order.len() < 2 {
+            return Err(invalid(
+                &format!("tours[{k}].nodes"),
+                format!(
+                    "a tour must start{} at the base `{}`",
+                    if inspect { " and end" } else { "" },
+                    nodes[0].name
+                ),
+            ));
+        }
         tours.push(Tour {
             nodes: order,
             legs,
             flight_time_s: t.flight_time_s.0,
         });
+    }
+    // Every point of the mission is flown to exactly once (the base excepted).
+    if !matches!(mission.task, Task::Track(_)) {
+        let mut visits = vec![0usize; n];
+        for t in &tours {
+            for &i in t.nodes.iter().filter(|&&i| i != 0) {
+                visits[i] += 1;
+            }
+        }
+        if let Some(i) = (1..n).find(|&i| visits[i] != 1) {
+            return Err(invalid(
+                "tours",
+                format!(
+                    "the point `{}` is visited {} times; every point exactly once",
+                    nodes[i].name, visits[i]
+                ),
+            ));
+        }
     }
     let track = matches!(mission.task, Task::Track(_));
     let reference = match (&doc.reference, track) {

@@ -185,3 +185,25 @@ fn a_track_plan_needs_its_reference() {
     }
     assert!(matches!(read(&v, &mission), EmitError::InvalidPlan { .. }));
 }
+
+#[test]
+fn tours_that_leave_out_or_repeat_a_point() {
+    let (mission, v) = five_points();
+    // No tours at all: every point is left out.
+    let mut none = v.clone();
+    none["tours"] = json!([]);
+    let e = read(&none, &mission);
+    assert!(
+        matches!(&e, EmitError::InvalidPlan { message, .. } if message.contains("visited 0 times")),
+        "{e:?}"
+    );
+    // A tour flown twice: its points twice.
+    let mut twice = v.clone();
+    let first = twice["tours"][0].clone();
+    twice["tours"].as_array_mut().expect("tours").push(first);
+    let e = read(&twice, &mission);
+    assert!(
+        matches!(&e, EmitError::InvalidPlan { message, .. } if message.contains("visited 2 times")),
+        "{e:?}"
+    );
+}
