@@ -1,10 +1,10 @@
 //! `missionc plan`: check, compile (with a progress bar on a terminal), emit, write
 //! (atomically when to files).
 
-use super::{color, output::write_atomic_all, EXIT_ERRORS, EXIT_USAGE};
+use super::{checked, color, output::write_atomic_all, Checked, EXIT_ERRORS, EXIT_USAGE};
 use crate::PlanFormat;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use missionc::diagnostic::{render, render_diagnostic};
+use missionc::diagnostic::render_diagnostic;
 use missionc::emit::Format;
 use missionc::plan::{Progress, Stage};
 use std::io::{IsTerminal, Write};
@@ -17,21 +17,13 @@ use std::time::Duration;
 const PROGRESS_DELAY: Duration = Duration::from_millis(500);
 
 pub fn plan(file: &Path, output: Option<&Path>, format: PlanFormat) -> ExitCode {
-    let name = file.display().to_string();
-    let source = match std::fs::read_to_string(file) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: cannot read {name}: {e}");
-            return ExitCode::from(EXIT_USAGE);
-        }
-    };
-    let outcome = missionc::check_source(&source);
-    for p in outcome.problems.iter() {
-        eprint!("{}", render(&name, &source, p, color()));
-    }
-    let has_errors = outcome.has_errors();
-    let Some(mission) = outcome.mission.filter(|_| !has_errors) else {
-        return ExitCode::from(EXIT_ERRORS);
+    let Checked {
+        name,
+        source,
+        mission,
+    } = match checked(file) {
+        Ok(c) => c,
+        Err(code) => return code,
     };
     let compiled =
         match with_progress_bar(|report| missionc::plan::compile_with_progress(&mission, report)) {
@@ -105,7 +97,7 @@ pub fn output_paths(out: &Path, count: usize) -> Vec<PathBuf> {
 
 /// Runs `work` with a progress bar on stderr, drawn only when stderr is a terminal and the
 /// work takes longer than [`PROGRESS_DELAY`]; the bar is cleared when it ends.
-fn with_progress_bar<T>(work: impl FnOnce(&dyn Fn(Progress)) -> T) -> T {
+pub fn with_progress_bar<T>(work: impl FnOnce(&dyn Fn(Progress)) -> T) -> T {
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
     if let Ok(style) =
         ProgressStyle::with_template("{spinner} {msg:<24} [{bar:30}] {pos}/{len} {elapsed}")

@@ -1,7 +1,7 @@
 //! `missionc sim`: check, plan (or read a plan), fly it with supervision, report.
 
-use super::{color, output::write_atomic_all, EXIT_ERRORS, EXIT_USAGE};
-use missionc::diagnostic::{render, render_diagnostic};
+use super::{checked, color, output::write_atomic_all, Checked, EXIT_ERRORS, EXIT_USAGE};
+use missionc::diagnostic::render_diagnostic;
 use missionc::sim::flight::{fly, Flight};
 use missionc::sim::report::{PointOutcome, Report};
 use missionc::wind::WindField;
@@ -20,21 +20,13 @@ pub struct SimArgs<'a> {
 }
 
 pub fn sim(args: &SimArgs) -> ExitCode {
-    let name = args.file.display().to_string();
-    let source = match std::fs::read_to_string(args.file) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: cannot read {name}: {e}");
-            return ExitCode::from(EXIT_USAGE);
-        }
-    };
-    let outcome = missionc::check_source(&source);
-    for p in outcome.problems.iter() {
-        eprint!("{}", render(&name, &source, p, color()));
-    }
-    let has_errors = outcome.has_errors();
-    let Some(mission) = outcome.mission.filter(|_| !has_errors) else {
-        return ExitCode::from(EXIT_ERRORS);
+    let Checked {
+        name,
+        source,
+        mission,
+    } = match checked(args.file) {
+        Ok(c) => c,
+        Err(code) => return code,
     };
     let plan = match args.plan {
         Some(path) => {
@@ -56,7 +48,9 @@ pub fn sim(args: &SimArgs) -> ExitCode {
                 }
             }
         }
-        None => match missionc::plan::compile(&mission) {
+        None => match super::plan::with_progress_bar(|report| {
+            missionc::plan::compile_with_progress(&mission, report)
+        }) {
             Ok(p) => p,
             Err(e) => {
                 eprint!("{}", render_diagnostic(&name, &source, e, color()));
