@@ -16,6 +16,14 @@ use super::{Dynamics, Linearize, WindSample};
 use crate::ir::Limits;
 use nalgebra::{SMatrix, SVector, Vector3};
 
+/// The air-relative velocity `V (cos chi cos gamma, sin chi cos gamma, sin gamma)` (thesis
+/// 4.24).
+pub fn air_velocity(path_angle_rad: f64, heading_rad: f64, speed_mps: f64) -> Vector3<f64> {
+    let (sg, cg) = path_angle_rad.sin_cos();
+    let (sc, cc) = heading_rad.sin_cos();
+    Vector3::new(cc * cg, sc * cg, sg) * speed_mps
+}
+
 /// Bounds of the controls, from the mission's `limits` (the control is clamped to them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RateLimits {
@@ -67,7 +75,7 @@ impl Dynamics<6, 3> for Kinematic {
         let (sc, cc) = x[4].sin_cos();
         let v = x[5];
         let w = &wind.velocity_mps;
-        // Thesis (4.24).
+        // Thesis (4.24), in this operation order (plans are bit-for-bit reproducible).
         SVector::<f64, 6>::new(
             v * cc * cg + w.x,
             v * sc * cg + w.y,

@@ -186,6 +186,18 @@ fn fly_tours(
         })
         .collect();
     let invariant = wind.switching_times().next().is_none();
+    // A leg of an invariant forecast: its start time does not matter.
+    let timeless_leg = |from: usize, to: usize| {
+        plan_leg(
+            mission,
+            nodes,
+            wind,
+            from,
+            to,
+            0.0,
+            OnCollocationFailure::KeepFast,
+        )
+    };
     if invariant {
         let mut todo: Vec<(usize, usize)> = orders
             .iter()
@@ -196,18 +208,7 @@ fn fly_tours(
         todo.dedup();
         let solved: Vec<_> = todo
             .par_iter()
-            .map(|&(from, to)| {
-                let leg = plan_leg(
-                    mission,
-                    nodes,
-                    wind,
-                    from,
-                    to,
-                    0.0,
-                    OnCollocationFailure::KeepFast,
-                );
-                ((from, to), leg)
-            })
+            .map(|&(from, to)| ((from, to), timeless_leg(from, to)))
             .collect();
         cache.extend(solved);
     }
@@ -225,17 +226,10 @@ fn fly_tours(
                 order,
                 clock_s,
                 |from, to, _| {
-                    cache.get(&(from, to)).cloned().unwrap_or_else(|| {
-                        plan_leg(
-                            mission,
-                            nodes,
-                            wind,
-                            from,
-                            to,
-                            0.0,
-                            OnCollocationFailure::KeepFast,
-                        )
-                    })
+                    cache
+                        .get(&(from, to))
+                        .cloned()
+                        .unwrap_or_else(|| timeless_leg(from, to))
                 },
                 &done,
             )?

@@ -99,6 +99,19 @@ const REFERENCE: RGBColor = RGBColor(30, 30, 30);
 const REFERENCE_OPACITY: f64 = 0.6;
 
 /// The flown path's colour of tour `k` (Tableau 10, cycled).
+/// A legend's line sample: a bar 16 px long and `2 half_height_px` thick.
+fn swatch<C: plotters::style::Color>(
+    colour: C,
+    half_height_px: i32,
+) -> impl Fn((i32, i32)) -> plotters::element::Rectangle<(i32, i32)> {
+    move |(x, y)| {
+        plotters::element::Rectangle::new(
+            [(x, y - half_height_px), (x + 16, y + half_height_px)],
+            colour.filled(),
+        )
+    }
+}
+
 fn tour_colour(k: usize) -> RGBColor {
     const TABLEAU: [RGBColor; 10] = [
         RGBColor(31, 119, 180),

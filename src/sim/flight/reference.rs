@@ -35,12 +35,7 @@ pub struct PathReference {
     pub wind: PlanningWind,
 }
 
-/// `V (cos chi cos gamma, sin chi cos gamma, sin gamma)` (thesis 4.24).
-pub fn air_velocity(path_angle_rad: f64, heading_rad: f64, speed_mps: f64) -> Vector3<f64> {
-    let (sg, cg) = path_angle_rad.sin_cos();
-    let (sc, cc) = heading_rad.sin_cos();
-    Vector3::new(cc * cg, sc * cg, sg) * speed_mps
-}
+pub use crate::model::kinematic::air_velocity;
 
 fn ground_velocity(state: &SVector<f64, 6>, wind: Vector3<f64>) -> Vector3<f64> {
     air_velocity(state[3], state[4], state[5]) + wind

@@ -2,7 +2,9 @@
 //! as wireframes.
 
 use super::views::{circle, content, extent};
-use super::{finite, runs, tour_colour, Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY};
+use super::{
+    finite, runs, swatch, tour_colour, Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY,
+};
 use crate::ir::Shape;
 use nalgebra::Vector3;
 use plotters::prelude::*;
@@ -72,9 +74,7 @@ pub(super) fn three_d(scene: &Scene, svg: &mut String) -> Drawn {
             reference.stroke_width(1),
         ))?;
         if k == 0 {
-            anno.label("reference").legend(move |(x, y)| {
-                Rectangle::new([(x, y - 1), (x + 16, y + 1)], reference.filled())
-            });
+            anno.label("reference").legend(swatch(reference, 1));
         }
     }
     let mut labelled = Vec::new();
@@ -92,9 +92,7 @@ pub(super) fn three_d(scene: &Scene, svg: &mut String) -> Drawn {
         if !labelled.contains(&tour) {
             labelled.push(tour);
             anno.label(format!("flown, tour {}", tour + 1))
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 2), (x + 16, y + 2)], colour.filled())
-                });
+                .legend(swatch(colour, 2));
         }
     }
     for n in scene

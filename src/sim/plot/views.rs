@@ -3,8 +3,8 @@
 //! the side. The helpers on the scene's extent are shared with `three_d`.
 
 use super::{
-    finite, flown_at, quiet_corner, runs, tour_colour, update_colour, update_kinds, update_name,
-    Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY,
+    finite, flown_at, quiet_corner, runs, swatch, tour_colour, update_colour, update_kinds,
+    update_name, Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY,
 };
 use crate::ir::Shape;
 use crate::plan::compile::NodeRole;
@@ -181,9 +181,7 @@ fn planar(scene: &Scene, view: &View, svg: &mut String) -> Drawn {
             .map(|x| (x.reference_m[a], x.reference_m[b]));
         let anno = chart.draw_series(LineSeries::new(line, reference.stroke_width(1)))?;
         if k == 0 {
-            anno.label("reference").legend(move |(x, y)| {
-                Rectangle::new([(x, y - 1), (x + 16, y + 1)], reference.filled())
-            });
+            anno.label("reference").legend(swatch(reference, 1));
         }
     }
     let mut labelled = Vec::new();
@@ -199,9 +197,7 @@ fn planar(scene: &Scene, view: &View, svg: &mut String) -> Drawn {
         if !labelled.contains(&tour) {
             labelled.push(tour);
             anno.label(format!("flown, tour {}", tour + 1))
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 2), (x + 16, y + 2)], colour.filled())
-                });
+                .legend(swatch(colour, 2));
         }
     }
     let updates = &scene.flight.record.updates;
