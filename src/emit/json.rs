@@ -17,7 +17,7 @@ pub const SCHEMA: &str = "missionc.plan/1";
 
 /// A number that refuses to be serialised unless finite. (Reading needs no such guard: JSON
 /// has no NaN or infinity, and serde_json refuses a literal that overflows `f64`.)
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, JsonSchema)]
 #[schemars(description = "A finite number (a plan never holds NaN or infinity).")]
 pub struct Real(pub f64);
 
@@ -131,8 +131,12 @@ pub enum Method {
 pub struct Leg {
     pub from: String,
     pub to: String,
-    /// Mission time of the leg's start, s.
+    /// Mission time of the leg's start, s (after its departure yaw).
     pub start_s: Real,
+    /// Time yawed on the spot at `from` before the leg starts, s: a hovering vehicle leaving
+    /// a point it could not leave with the point's heading (0 otherwise; absent reads as 0).
+    #[serde(default)]
+    pub departure_yaw_s: Real,
     pub duration_s: Real,
     pub method: Method,
     /// Sample times start at 0 at the leg's start.
@@ -288,6 +292,7 @@ pub fn document(plan: &Plan) -> Document {
                         from: name(l.from),
                         to: name(l.to),
                         start_s: Real(l.start_s),
+                        departure_yaw_s: Real(l.departure_yaw_s),
                         duration_s: Real(l.trajectory.duration_s()),
                         method: match l.method {
                             TrajectoryMethod::Optimal => Method::Optimal,

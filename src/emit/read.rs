@@ -116,10 +116,17 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
                     ),
                 ));
             }
+            if leg.departure_yaw_s.0 < 0.0 {
+                return Err(invalid(
+                    &format!("{path}.departure_yaw_s"),
+                    "a yaw time cannot be negative".to_string(),
+                ));
+            }
             legs.push(Leg {
                 from,
                 to,
                 start_s: leg.start_s.0,
+                departure_yaw_s: leg.departure_yaw_s.0,
                 method: match leg.method {
                     Method::Optimal => TrajectoryMethod::Optimal,
                     Method::Fast => TrajectoryMethod::Fast,

@@ -17,7 +17,7 @@ use super::collocation::{self, CollocationError};
 use super::geometric::{self, GeometricError};
 use super::matrix;
 use super::track::TrackReference;
-use super::{LegProblem, Sample, Trajectory};
+use super::{hover, LegProblem, Sample, Trajectory};
 use crate::control::rclf::{kinematic_indices, kinematic_u_max, r_weights, SynthesisError};
 use crate::control::synthesis;
 use crate::ir::{self, Configuration, Mission, Task, TrajectoryMethod, VehicleKind};
@@ -48,7 +48,8 @@ pub struct Plan {
 
 impl Plan {
     pub fn total_flight_time_s(&self) -> f64 {
-        self.tours.iter().map(|t| t.flight_time_s).sum()
+        // A fold from +0 (`sum` starts at -0.0, which a track mission's plan would print).
+        self.tours.iter().fold(0.0, |s, t| s + t.flight_time_s)
     }
 }
 
@@ -80,8 +81,12 @@ pub struct Tour {
 pub struct Leg {
     pub from: usize,
     pub to: usize,
-    /// Mission time at which the leg starts, s.
+    /// Mission time at which the leg's trajectory starts, s (after the departure yaw).
     pub start_s: f64,
+    /// Time yawed on the spot at `from` before the trajectory starts, s: 0 unless a hovering
+    /// vehicle had to turn to another departure heading (`plan::hover`); the trajectory's
+    /// first sample has that heading.
+    pub departure_yaw_s: f64,
     pub method: TrajectoryMethod,
     pub trajectory: Trajectory,
 }
@@ -127,7 +132,7 @@ pub enum PlanError {
     #[error("no trajectory {direction} `{point}`{}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
     #[diagnostic(
         code(plan::isolated_point),
-        help("in the forecast wind the vehicle cannot leave or reach this configuration without entering an obstacle's clearance (the kinematic model cannot hover); move the point away from the obstacle or turn it so that the wind carries the vehicle away")
+        help("in the forecast wind the vehicle cannot leave or reach this configuration without entering an obstacle's clearance (only a quadrotor may stop and yaw on the spot first, and even that did not free it); move the point away from the obstacle or turn it so that the wind carries the vehicle away")
     )]
     Isolated {
         point: String,
@@ -350,22 +355,23 @@ pub(crate) fn fly_tour_with(
     nodes: &[PlanNode],
     order: &[usize],
     start_s: f64,
-    mut leg: impl FnMut(usize, usize, f64) -> Result<(TrajectoryMethod, Trajectory), PlanError>,
+    mut leg: impl FnMut(usize, usize, f64) -> Result<PlannedLeg, PlanError>,
     leg_done: &dyn Fn(usize),
 ) -> Result<Tour, PlanError> {
     let mut legs = Vec::with_capacity(order.len().saturating_sub(1));
     let mut clock_s = start_s;
     for w in order.windows(2) {
         let (from, to) = (w[0], w[1]);
-        let (method, trajectory) = leg(from, to, clock_s)?;
-        let start_s = clock_s;
-        clock_s += trajectory.duration_s() + nodes[to].dwell_s;
+        let planned = leg(from, to, clock_s)?;
+        let start_s = clock_s + planned.departure_yaw_s;
+        clock_s = start_s + planned.trajectory.duration_s() + nodes[to].dwell_s;
         legs.push(Leg {
             from,
             to,
             start_s,
-            method,
-            trajectory,
+            departure_yaw_s: planned.departure_yaw_s,
+            method: planned.method,
+            trajectory: planned.trajectory,
         });
         leg_done(legs.len());
     }
@@ -376,8 +382,18 @@ pub(crate) fn fly_tour_with(
     })
 }
 
-/// One leg from `nodes[from]` at mission time `start_s` to `nodes[to]`, by the mission's
-/// method (a pure function of its arguments).
+/// A leg as planned: its method, its trajectory and the yaw on the spot before it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PlannedLeg {
+    pub method: TrajectoryMethod,
+    pub trajectory: Trajectory,
+    pub departure_yaw_s: f64,
+}
+
+/// One leg from `nodes[from]`, whose departure yaw starts at mission time `start_s`, to
+/// `nodes[to]`, by the mission's method (a pure function of its arguments). The departure
+/// heading is the point's own unless a hovering vehicle must yaw first (`plan::hover`); the
+/// trajectory is planned with the forecast of its own start (after the yaw).
 pub(crate) fn plan_leg(
     mission: &Mission,
     nodes: &[PlanNode],
@@ -386,8 +402,8 @@ pub(crate) fn plan_leg(
     to: usize,
     start_s: f64,
     on_failure: OnCollocationFailure,
-) -> Result<(TrajectoryMethod, Trajectory), PlanError> {
-    let problem = LegProblem {
+) -> Result<PlannedLeg, PlanError> {
+    let mut problem = LegProblem {
         from: nodes[from].config,
         to: nodes[to].config,
         limits: &mission.limits,
@@ -400,7 +416,32 @@ pub(crate) fn plan_leg(
         to: nodes[to].name.clone(),
         source,
     };
-    let fast = geometric::plan(&problem);
+    let node = &nodes[from];
+    let may_yaw = hover::may_yaw(mission, node.role == NodeRole::Base, node.dwell_s);
+    let mut departure_yaw_s = 0.0;
+    if may_yaw {
+        if let Ok((d, _)) = hover::departure(&problem, true, hover::yaw_rate_radps(mission)) {
+            problem.from = d.config(&node.config);
+            problem.start_s += d.yaw_s;
+            departure_yaw_s = d.yaw_s;
+        }
+    }
+    let (method, trajectory) = leg_by_method(mission, &problem, on_failure, leg_error)?;
+    Ok(PlannedLeg {
+        method,
+        trajectory,
+        departure_yaw_s,
+    })
+}
+
+/// The leg of `problem` by the mission's method (see [`OnCollocationFailure`]).
+fn leg_by_method(
+    mission: &Mission,
+    problem: &LegProblem,
+    on_failure: OnCollocationFailure,
+    leg_error: impl Fn(LegFailure) -> PlanError,
+) -> Result<(TrajectoryMethod, Trajectory), PlanError> {
+    let fast = geometric::plan(problem);
     Ok(match (mission.planner.trajectory, on_failure) {
         (TrajectoryMethod::Fast, _) => (
             TrajectoryMethod::Fast,
@@ -410,12 +451,12 @@ pub(crate) fn plan_leg(
         // own straight-line guess otherwise).
         (TrajectoryMethod::Optimal, OnCollocationFailure::Fail) => (
             TrajectoryMethod::Optimal,
-            optimal_leg(&problem, mission, fast.as_ref().ok())
+            optimal_leg(problem, mission, fast.as_ref().ok())
                 .map_err(|e| leg_error(LegFailure::Optimal(Box::new(e))))?,
         ),
         (TrajectoryMethod::Optimal, OnCollocationFailure::KeepFast) => {
             let fast = fast.map_err(|e| leg_error(LegFailure::Fast(e)))?;
-            match optimal_leg(&problem, mission, Some(&fast)) {
+            match optimal_leg(problem, mission, Some(&fast)) {
                 Ok(t) => (TrajectoryMethod::Optimal, t),
                 Err(_) => (TrajectoryMethod::Fast, fast),
             }
@@ -520,9 +561,24 @@ pub(crate) mod tests {
         let mut clock = start_s;
         for leg in &tour.legs {
             // Sums of ~100 s terms: rounding ~1e-13.
-            assert!((leg.start_s - clock).abs() < 1e-9);
+            assert!((leg.start_s - leg.departure_yaw_s - clock).abs() < 1e-9);
+            // The departure: the point's heading, or the heading yawed to on the spot at the
+            // yaw rate (rounding of one division).
+            let point = plan.nodes[leg.from].config;
+            let heading = leg.trajectory.samples[0].heading_rad;
+            let turn = crate::control::rclf::wrap_angle(heading - point.heading_rad).abs();
+            assert!(
+                (turn / hover::yaw_rate_radps(mission) - leg.departure_yaw_s).abs() < 1e-9,
+                "{}: yaw {} s for a turn of {turn} rad",
+                mission.name,
+                leg.departure_yaw_s
+            );
             let problem = LegProblem {
-                from: plan.nodes[leg.from].config,
+                from: hover::Departure {
+                    heading_rad: heading,
+                    yaw_s: leg.departure_yaw_s,
+                }
+                .config(&point),
                 to: plan.nodes[leg.to].config,
                 limits: &mission.limits,
                 wind: &wind,
@@ -532,7 +588,7 @@ pub(crate) mod tests {
             verify(&leg.trajectory, &problem, &Tolerance::default()).unwrap_or_else(|v| {
                 panic!("{}: leg {} -> {}: {v}", mission.name, leg.from, leg.to)
             });
-            clock += leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
+            clock = leg.start_s + leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
         }
         clock
     }

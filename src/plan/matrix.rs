@@ -7,9 +7,12 @@
 //! the same whatever the thread count. A pair the generator cannot connect (e.g. a departure
 //! the wind pushes into an obstacle's clearance) is a forbidden arc, kept with its reason: the
 //! router avoids it, and a point left with no way in or out is reported by the planner.
+//!
+//! A hovering vehicle may yaw on the spot before leaving the base or a point it dwells at
+//! (`plan::hover`): its entry is then the yaw plus the leg from the chosen departure heading.
 
-use super::geometric::{self, GeometricError};
-use super::LegProblem;
+use super::geometric::GeometricError;
+use super::{hover, LegProblem};
 use crate::ir::{Mission, Node};
 use crate::wind::WindField;
 use rayon::prelude::*;
@@ -33,10 +36,13 @@ pub fn travel_times(
     wind: &WindField,
     start_s: f64,
 ) -> TravelTimes {
+    let yaw_rate = hover::yaw_rate_radps(mission);
     let rows: Vec<Vec<Result<f64, GeometricError>>> = nodes
         .par_iter()
         .enumerate()
         .map(|(i, from)| {
+            // Row 0 is the base (`mission_nodes`).
+            let may_yaw = hover::may_yaw(mission, i == 0, from.dwell_s);
             nodes
                 .iter()
                 .enumerate()
@@ -44,14 +50,15 @@ pub fn travel_times(
                     if i == j {
                         return Ok(0.0);
                     }
-                    geometric::leg_time(&LegProblem {
+                    let problem = LegProblem {
                         from: from.config,
                         to: to.config,
                         limits: &mission.limits,
                         wind,
                         start_s,
                         obstacles: &mission.obstacles,
-                    })
+                    };
+                    hover::departure(&problem, may_yaw, yaw_rate).map(|(d, t)| d.yaw_s + t)
                 })
                 .collect()
         })
@@ -127,21 +134,26 @@ mod tests {
             t.blocked.len(),
             t.seconds.iter().flatten().filter(|x| x.is_none()).count()
         );
-        // Each entry is the single leg's, whatever thread computed it.
+        // Each entry is the single leg's (with the yaw of its departure), whatever thread
+        // computed it.
+        let rate = hover::yaw_rate_radps(&m);
+        let mut yawed = 0;
         for i in 0..n {
             for j in 0..n {
                 if i == j {
                     continue;
                 }
-                let single = geometric::leg_time(&LegProblem {
+                let problem = LegProblem {
                     from: nodes[i].config,
                     to: nodes[j].config,
                     limits: &m.limits,
                     wind: &wind,
                     start_s: 0.0,
                     obstacles: &m.obstacles,
-                })
-                .ok();
+                };
+                let departure = hover::departure(&problem, true, rate).ok();
+                yawed += departure.is_some_and(|(d, _)| d.yaw_s > 0.0) as usize;
+                let single = departure.map(|(d, t)| d.yaw_s + t);
                 assert!(
                     single == t.seconds[i][j],
                     "{single:?} vs {:?}",
@@ -149,5 +161,8 @@ mod tests {
                 );
             }
         }
+        // P1-west, facing the pier with the wind toward it, is left by yawing first.
+        assert!(yawed >= 1, "{yawed} yawed departures");
+        assert!(t.seconds[2].iter().all(|x| x.is_some()), "P1-west's row");
     }
 }

@@ -14,6 +14,7 @@
 pub mod collocation;
 pub mod compile;
 pub mod geometric;
+pub mod hover;
 pub mod matrix;
 pub mod tours;
 pub mod track;

@@ -22,12 +22,10 @@
 
 use super::compile::{
     fly_tour, fly_tour_with, plan_leg, NodeRole, OnCollocationFailure, PlanError, PlanNode,
-    Progress, Stage, Tour,
+    PlannedLeg, Progress, Stage, Tour,
 };
 use super::matrix::{self, TravelTimes};
-use super::Trajectory;
 use crate::ir::Mission;
-use crate::ir::TrajectoryMethod;
 use crate::route;
 use crate::wind::WindField;
 use rayon::prelude::*;
@@ -79,7 +77,7 @@ pub fn inspection_tours(
         // The refined legs' times replace the matrix's estimates.
         for t in &tours {
             for leg in &t.legs {
-                travel[leg.from][leg.to] = Some(leg.trajectory.duration_s());
+                travel[leg.from][leg.to] = Some(leg.departure_yaw_s + leg.trajectory.duration_s());
             }
         }
         round += 1;
@@ -159,7 +157,7 @@ fn route_points(
 }
 
 /// Legs already planned, by (from, to), for a forecast that does not change in time.
-type Legs = BTreeMap<(usize, usize), Result<(TrajectoryMethod, Trajectory), PlanError>>;
+type Legs = BTreeMap<(usize, usize), Result<PlannedLeg, PlanError>>;
 
 /// Plans every leg of the tours in time order (module doc, 3 and 4).
 ///
@@ -362,11 +360,24 @@ mission "five points" {
         assert_eq!(crate::plan::compile(&mission).ok(), Some(plan));
     }
 
+    /// The normative example flown by a vehicle that cannot hover.
+    fn viaduct_without_hover() -> String {
+        let source = include_str!("../../missions/viaduct-pier.mission");
+        let start = source.find("  vehicle").expect("a vehicle");
+        let end = start + source[start..].find("  }\n").expect("its end") + 4;
+        format!(
+            "{}  vehicle \"kinematic\" point_mass {{\n    endurance 18 min\n  }}\n{}",
+            &source[..start],
+            &source[end..]
+        )
+    }
+
     #[test]
     fn a_point_no_trajectory_leaves_is_named() {
         // The normative example's P1-west: 1 m outside the clearance, facing the pier, with
-        // the 0.3 m/s forecast wind (1.4 x under the deck) pushing toward it.
-        let mission = crate::check_source(include_str!("../../missions/viaduct-pier.mission"))
+        // the 0.3 m/s forecast wind (1.4 x under the deck) pushing toward it. A point-mass
+        // vehicle cannot stop and yaw on the spot to leave it.
+        let mission = crate::check_source(&viaduct_without_hover())
             .mission
             .expect("checks");
         match crate::plan::compile(&mission) {

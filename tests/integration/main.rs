@@ -7,6 +7,7 @@ mod examples;
 mod format;
 mod formats;
 mod lsp;
+mod missions;
 mod plots;
 mod read_plan;
 mod robustness;

@@ -45,53 +45,25 @@ fn plan_value(source: &str) -> serde_json::Value {
 }
 
 fn assert_valid(name: &str, source: &str) {
-    let (schemas, index) = validator();
-    let value = plan_value(source);
-    if let Err(e) = schemas.validate(&value, index) {
+    if let Err(e) = validate(&plan_value(source)) {
         panic!("{name}: {e}");
     }
 }
 
-#[test]
-fn the_plans_of_the_example_missions_follow_the_schema() {
-    // Every example mission that plans quickly in a debug build (updated-planning, ~200 s in
-    // debug, and bridge-inspection: below; viaduct-pier has an isolated point by design and
-    // does not plan).
-    for (name, source) in [
-        (
-            "tracking-line",
-            include_str!("../../missions/tracking-line.mission"),
-        ),
-        (
-            "tracking-curved",
-            include_str!("../../missions/tracking-curved.mission"),
-        ),
-        (
-            "example-3-1",
-            include_str!("../../missions/example-3-1.mission"),
-        ),
-        ("airship", include_str!("../../missions/airship.mission")),
-        (
-            "five-points",
-            include_str!("../data/emit/five-points.mission"),
-        ),
-    ] {
-        assert_valid(name, source);
-    }
+/// Validates a plan document against the committed schema.
+pub fn validate(value: &serde_json::Value) -> Result<(), String> {
+    let (schemas, index) = validator();
+    schemas
+        .validate(value, index)
+        .map_err(|e| format!("schema: {e}"))
 }
 
-/// Slow to plan in a debug build (updated-planning ~200 s; the bridge ~60 s in release):
-/// `cargo test --release --test integration -- --ignored slow_plans`.
 #[test]
-#[ignore]
-fn the_slow_plans_follow_the_schema() {
+fn a_routed_plan_follows_the_schema() {
+    // The example missions' plans are validated by `missions::every_example_mission_...`.
     assert_valid(
-        "updated-planning",
-        include_str!("../../missions/updated-planning.mission"),
-    );
-    assert_valid(
-        "bridge-inspection",
-        include_str!("../../missions/bridge-inspection.mission"),
+        "five-points",
+        include_str!("../data/emit/five-points.mission"),
     );
 }
 

@@ -90,39 +90,6 @@ fn the_updated_planning_scenario_re_plans_after_each_wind_change() {
         .any(|(_, k)| *k == UpdateKind::Spatial));
 }
 
-#[test]
-fn every_quick_example_flies_successfully() {
-    // The bridge (minutes to plan in a debug build) is flown by `the_bridge_flies` (ignored).
-    for source in [
-        include_str!("../../missions/example-3-1.mission"),
-        include_str!("../../missions/tracking-line.mission"),
-        include_str!("../../missions/tracking-curved.mission"),
-        include_str!("../../missions/airship.mission"),
-    ] {
-        let (_, plan, f) = flown(source);
-        eprintln!("{}", summary(&f));
-        assert!(f.report.success, "{}", summary(&f));
-        assert!(f.report.is_finite());
-        assert_eq!(f.report.tours.len(), plan.tours.len());
-        for t in &f.report.tours {
-            assert!(t.back_at_base);
-            if let Some(m) = t.endurance_margin_s {
-                assert!(m >= 0.0);
-            }
-        }
-    }
-}
-
-#[test]
-#[ignore = "plans the bridge: about a minute in release, several in debug"]
-fn the_bridge_flies() {
-    let (_, plan, f) = flown(include_str!("../../missions/bridge-inspection.mission"));
-    eprintln!("{}", summary(&f));
-    assert!(f.report.success, "{}", summary(&f));
-    assert_eq!(f.report.points_total, plan.nodes.len() - 1);
-    assert!(f.report.min_clearance_m.is_some_and(|c| c > 0.0));
-}
-
 mod cli {
     use std::process::Command;
 

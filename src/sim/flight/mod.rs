@@ -15,7 +15,11 @@
 //!   base, or the last waypoint) is never handed on.
 //! - Dwell is flown: a quadrotor hovers on the point, the other kinds loiter on a circle in the
 //!   air mass at the point's speed.
+//! - A leg the plan starts with a yaw on the spot (`plan::hover`) is flown so when the vehicle
+//!   is on its start point: it holds the point while it yaws ([`hover`]). After a point it
+//!   did not reach, the yaw is skipped and the leg flown from where the vehicle is.
 
+mod hover;
 pub mod reference;
 pub mod supervisor;
 pub mod vehicle;
@@ -487,11 +491,35 @@ fn fly_tour(
     let mut points = Vec::new();
     let hovers = matches!(mission.vehicle.kind, VehicleKind::Quadrotor(_));
     let mut j = 0;
+    // Whether the vehicle is on the leg's start point (the base at first).
+    let mut on_point = true;
     while j < tour.legs.len() {
         let leg = &tour.legs[j];
         let target_node = &plan.nodes[leg.to];
         let target = target_node.config;
         let last = j + 1 == tour.legs.len();
+        if hovers && on_point && leg.departure_yaw_s > 0.0 {
+            let point = plan.nodes[leg.from].config;
+            let Some(first) = leg.trajectory.samples.first() else {
+                break;
+            };
+            hover::yaw_on_the_spot(
+                ctx,
+                &mut v,
+                k,
+                &mut t,
+                point.position_m,
+                (point.heading_rad, first.heading_rad),
+                leg.departure_yaw_s,
+            )?;
+            let measured = ctx.measure(&v, t);
+            v.reset_virtual(&Configuration {
+                position_m: measured.position_m,
+                path_angle_rad: first.path_angle_rad,
+                heading_rad: first.heading_rad,
+                speed_mps: first.speed_mps,
+            });
+        }
         let mut reference = PathReference {
             trajectory: leg.trajectory.clone(),
             origin_s: t,
@@ -599,6 +627,7 @@ fn fly_tour(
             v.step(t, dt, &Command::Track(r), known, ctx.truth);
             t += dt;
         };
+        on_point = outcome.0 == PointOutcome::Reached;
         points.push(PointReport {
             name: target_node.name.clone(),
             waypoint: target_node.role == NodeRole::Waypoint,

@@ -1,0 +1,233 @@
+//! Hover departures: a hovering vehicle (a quadrotor) may yaw on the spot before it leaves a
+//! point where it stopped.
+//!
+//! The kinematic model (thesis 4.24) ties the heading to the air velocity and keeps the speed
+//! above `V_min`, so a configuration that faces an obstacle with the wind pushing toward it
+//! can have no trajectory out: the model can neither stop nor turn on the spot. A quadrotor
+//! can. At a point where it stops (the base before take-off, an inspection point with a
+//! dwell), it hovers, so before leaving it may yaw to another departure heading at its yaw
+//! rate; the leg then starts from the point with that heading (same position, path angle and
+//! speed) and the yaw time is part of the tour's flight time.
+//!
+//! Which heading: the point's own first (no yaw), so a point that can be left as written is
+//! left as written and the thesis's construction is unchanged. Only when the generator finds
+//! no trajectory from it are the other candidates tried: every [`CANDIDATE_STEP_DEG`] around
+//! the point's heading, the heading straight into the wind and the bearing to the target; the
+//! fastest yaw plus leg wins (ties: the smaller yaw, then the earlier candidate).
+//!
+//! Yaw rate: the mission's turn-rate limit (the smaller of |chi'_min| and chi'_max), the rate
+//! the vehicle turns at in flight; a real multirotor yaws at least that fast in a hover.
+
+use super::geometric::{self, GeometricError};
+use super::LegProblem;
+use crate::control::rclf::wrap_angle;
+use crate::ir::{Configuration, Mission, VehicleKind};
+
+/// Spacing of the candidate departure headings, degrees.
+pub const CANDIDATE_STEP_DEG: f64 = 30.0;
+
+/// How a leg leaves its start point: with `heading_rad`, after yawing `yaw_s` on the spot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Departure {
+    pub heading_rad: f64,
+    pub yaw_s: f64,
+}
+
+impl Departure {
+    /// Leaving as written.
+    pub fn as_written(c: &Configuration) -> Self {
+        Departure {
+            heading_rad: c.heading_rad,
+            yaw_s: 0.0,
+        }
+    }
+
+    /// The start configuration of the leg.
+    pub fn config(&self, point: &Configuration) -> Configuration {
+        Configuration {
+            heading_rad: self.heading_rad,
+            ..*point
+        }
+    }
+}
+
+/// Whether the mission's vehicle can stop and yaw on the spot.
+pub fn hovers(mission: &Mission) -> bool {
+    matches!(mission.vehicle.kind, VehicleKind::Quadrotor(_))
+}
+
+/// Whether a leg may start with a yaw on the spot: a hovering vehicle at the base (before
+/// take-off) or at a point it dwells at (it stops there anyway).
+pub fn may_yaw(mission: &Mission, base: bool, dwell_s: f64) -> bool {
+    hovers(mission) && (base || dwell_s > 0.0)
+}
+
+/// The yaw rate on the spot, rad/s (module doc).
+pub fn yaw_rate_radps(mission: &Mission) -> f64 {
+    let r = &mission.limits.turn_rate_radps;
+    r.max.min(-r.min)
+}
+
+/// The departures worth trying from `problem.from` toward `problem.to`, the point's own first.
+pub fn candidates(problem: &LegProblem, yaw_rate_radps: f64) -> Vec<Departure> {
+    let from = &problem.from;
+    let chi0 = from.heading_rad;
+    let steps = (360.0 / CANDIDATE_STEP_DEG).round() as usize;
+    let mut headings: Vec<f64> = (0..steps)
+        .map(|k| chi0 + (k as f64 * CANDIDATE_STEP_DEG).to_radians())
+        .collect();
+    let w = problem.wind.forecast(problem.start_s, &from.position_m);
+    if w.x.hypot(w.y) > 1e-9 {
+        headings.push((-w.y).atan2(-w.x));
+    }
+    let d = problem.to.position_m - from.position_m;
+    if d.x.hypot(d.y) > 1e-9 {
+        headings.push(d.y.atan2(d.x));
+    }
+    headings
+        .into_iter()
+        .map(|chi| {
+            let turn = wrap_angle(chi - chi0);
+            Departure {
+                heading_rad: (chi0 + turn).rem_euclid(std::f64::consts::TAU),
+                yaw_s: turn.abs() / yaw_rate_radps,
+            }
+        })
+        .collect()
+}
+
+/// The fastest departure and its leg time (yaw excluded) by the fast generator, the yaw
+/// starting at `problem.start_s` and the leg after it: the point's own heading when it has a
+/// trajectory; otherwise, when `may_yaw`, the best candidate. The error is the one of the
+/// point's own heading when nothing works.
+pub fn departure(
+    problem: &LegProblem,
+    may_yaw: bool,
+    yaw_rate_radps: f64,
+) -> Result<(Departure, f64), GeometricError> {
+    let own = geometric::leg_time(problem);
+    let error = match own {
+        Ok(t) => return Ok((Departure::as_written(&problem.from), t)),
+        Err(e) => e,
+    };
+    // A zero turn-rate limit (allowed: it only has to contain 0) cannot yaw.
+    if !may_yaw || yaw_rate_radps.is_nan() || yaw_rate_radps <= 0.0 {
+        return Err(error);
+    }
+    let mut best: Option<(Departure, f64)> = None;
+    for d in candidates(problem, yaw_rate_radps).into_iter().skip(1) {
+        // The leg starts once the yaw is done, in the forecast of that time.
+        let leg = LegProblem {
+            from: d.config(&problem.from),
+            start_s: problem.start_s + d.yaw_s,
+            ..*problem
+        };
+        let Ok(t) = geometric::leg_time(&leg) else {
+            continue;
+        };
+        let better = best.as_ref().is_none_or(|(b, bt)| {
+            let (total, best_total) = (d.yaw_s + t, b.yaw_s + bt);
+            // Equal totals up to the generator's rounding: the smaller yaw.
+            total < best_total - 1e-9 || (total <= best_total + 1e-9 && d.yaw_s < b.yaw_s)
+        });
+        if better {
+            best = Some((d, t));
+        }
+    }
+    best.ok_or(error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wind::WindField;
+
+    fn viaduct() -> Mission {
+        crate::check_source(include_str!("../../missions/viaduct-pier.mission"))
+            .mission
+            .expect("the example checks")
+    }
+
+    #[test]
+    fn candidates_start_with_the_point_and_yaw_the_short_way() {
+        let m = viaduct();
+        let wind = WindField::new(&m.wind);
+        let points = crate::plan::matrix::mission_nodes(&m);
+        let problem = LegProblem {
+            from: points[2].config, // P1-west, heading 0
+            to: m.base.config,
+            limits: &m.limits,
+            wind: &wind,
+            start_s: 0.0,
+            obstacles: &m.obstacles,
+        };
+        let rate = yaw_rate_radps(&m);
+        assert!((rate - 30f64.to_radians()).abs() < 1e-12);
+        let c = candidates(&problem, rate);
+        assert_eq!(c[0], Departure::as_written(&problem.from));
+        // 12 steps of 30 deg, into the wind (west: the forecast blows east), toward the base.
+        assert_eq!(c.len(), 14);
+        // 180 deg is the longest yaw: 6 s at 30 deg/s.
+        let longest = c.iter().map(|d| d.yaw_s).fold(0.0, f64::max);
+        assert!((longest - 6.0).abs() < 1e-9, "{longest}");
+        let into_wind = c[12];
+        assert!((into_wind.heading_rad - std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_pier_point_is_left_by_yawing_away_from_the_pier() {
+        // P1-west faces the pier 1 m outside its clearance with the wind pushing toward it:
+        // as written, no trajectory leaves it (the thesis's model cannot stop).
+        let m = viaduct();
+        let wind = WindField::new(&m.wind);
+        let points = crate::plan::matrix::mission_nodes(&m);
+        let rate = yaw_rate_radps(&m);
+        for to in [0, 1, 3] {
+            let problem = LegProblem {
+                from: points[2].config,
+                to: points[to].config,
+                limits: &m.limits,
+                wind: &wind,
+                start_s: 0.0,
+                obstacles: &m.obstacles,
+            };
+            assert!(departure(&problem, false, rate).is_err());
+            let (d, t) = departure(&problem, true, rate).expect("a yaw frees it");
+            assert!(d.yaw_s > 0.0 && t > 0.0);
+            // The departure turns away from the pier (due east of the point) by at least one
+            // candidate step.
+            let off = wrap_angle(d.heading_rad).abs().to_degrees();
+            assert!(off >= CANDIDATE_STEP_DEG - 1e-9, "{off}");
+            let leg = LegProblem {
+                from: d.config(&problem.from),
+                start_s: d.yaw_s,
+                ..problem
+            };
+            let trajectory = geometric::plan(&leg).expect("the chosen departure plans");
+            crate::plan::trajectory::verify(
+                &trajectory,
+                &leg,
+                &crate::plan::trajectory::Tolerance::default(),
+            )
+            .expect("valid");
+        }
+    }
+
+    #[test]
+    fn a_point_left_as_written_is_not_yawed() {
+        let m = viaduct();
+        let wind = WindField::new(&m.wind);
+        let points = crate::plan::matrix::mission_nodes(&m);
+        let problem = LegProblem {
+            from: points[1].config, // P1-east: the wind carries it away from the pier
+            to: points[3].config,
+            limits: &m.limits,
+            wind: &wind,
+            start_s: 0.0,
+            obstacles: &m.obstacles,
+        };
+        let (d, t) = departure(&problem, true, yaw_rate_radps(&m)).expect("leaves");
+        assert_eq!(d, Departure::as_written(&problem.from));
+        assert_eq!(Some(t), geometric::leg_time(&problem).ok());
+    }
+}
