@@ -132,7 +132,7 @@ pub enum PlanError {
     #[error("no trajectory {direction} `{point}`{}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
     #[diagnostic(
         code(plan::isolated_point),
-        help("in the forecast wind the vehicle cannot leave or reach this configuration without entering an obstacle's clearance (only a quadrotor may stop and yaw on the spot first, and even that did not free it); move the point away from the obstacle or turn it so that the wind carries the vehicle away")
+        help("in the forecast wind the vehicle cannot leave or reach this configuration without entering an obstacle's clearance (a point mass or an airship cannot stop; a quadrotor yaws on the spot before leaving the base or a point it dwells at, which did not free it either); move the point away from the obstacle or turn it so that the wind carries the vehicle away")
     )]
     Isolated {
         point: String,
@@ -146,16 +146,17 @@ pub enum PlanError {
     )]
     Blocked { from: String, to: String },
     #[error(
-        "the tour {tour:?} takes {flight_time_s:.1} s with its refined trajectories, more than the endurance {endurance_s:.1} s, after {} routing rounds",
+        "the tour {tour:?} takes {flight_time_s:.1} s with its refined trajectories, more than its budget of {endurance_s:.1} s (the endurance less the reserve), after {} routing rounds",
         super::tours::MAX_ROUNDS
     )]
     #[diagnostic(
         code(plan::endurance_broken),
-        help("raise the endurance or shorten the dwells; the refined legs are slower than the fast generator's estimates")
+        help("raise the endurance, lower the reserve or shorten the dwells; the refined legs are slower than the fast generator's estimates")
     )]
     EnduranceBroken {
         tour: Vec<String>,
         flight_time_s: f64,
+        /// The tour budget: the endurance less the reserve.
         endurance_s: f64,
     },
 }

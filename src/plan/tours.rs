@@ -359,37 +359,4 @@ mission "five points" {
         // Reporting changes nothing.
         assert_eq!(crate::plan::compile(&mission).ok(), Some(plan));
     }
-
-    /// The normative example flown by a vehicle that cannot hover.
-    fn viaduct_without_hover() -> String {
-        let source = include_str!("../../missions/viaduct-pier.mission");
-        let start = source.find("  vehicle").expect("a vehicle");
-        let end = start + source[start..].find("  }\n").expect("its end") + 4;
-        format!(
-            "{}  vehicle \"kinematic\" point_mass {{\n    endurance 18 min\n  }}\n{}",
-            &source[..start],
-            &source[end..]
-        )
-    }
-
-    #[test]
-    fn a_point_no_trajectory_leaves_is_named() {
-        // The normative example's P1-west: 1 m outside the clearance, facing the pier, with
-        // the 0.3 m/s forecast wind (1.4 x under the deck) pushing toward it. A point-mass
-        // vehicle cannot stop and yaw on the spot to leave it.
-        let mission = crate::check_source(&viaduct_without_hover())
-            .mission
-            .expect("checks");
-        match crate::plan::compile(&mission) {
-            Err(PlanError::Isolated {
-                point,
-                direction,
-                reason,
-            }) => {
-                assert_eq!((point.as_str(), direction), ("P1-west", "leaves"));
-                assert!(reason.is_some());
-            }
-            other => panic!("expected an isolated point, got {other:?}"),
-        }
-    }
 }

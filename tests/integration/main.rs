@@ -8,6 +8,7 @@ mod format;
 mod formats;
 mod lsp;
 mod missions;
+mod plan_diagnostics;
 mod plots;
 mod read_plan;
 mod robustness;

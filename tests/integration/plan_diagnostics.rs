@@ -1,0 +1,210 @@
+//! Every diagnostic code of the plan and sim stages, rendered and snapshotted (the codes and
+//! their wording are stable). Where a real mission provokes the error cheaply it does; the
+//! others (numerical failures no example reaches) are built from their variants, which still
+//! pins the message, the code and the help a user sees.
+
+use missionc::control::autopilot::AutopilotError;
+use missionc::control::rclf::SynthesisError;
+use missionc::model::airship::TrimError;
+use missionc::plan::collocation::CollocationError;
+use missionc::plan::compile::LegFailure;
+use missionc::plan::geometric::GeometricError;
+use missionc::plan::{PlanError, Violation};
+use missionc::sim::flight::FlightError;
+use missionc::sim::plot::PlotError;
+
+fn render<D: miette::Diagnostic + Send + Sync + 'static>(source: &str, e: D) -> String {
+    missionc::diagnostic::render_diagnostic("mission.mission", source, e, false)
+}
+
+/// The normative example flown by a point mass, which cannot yaw on the spot to leave P1-west.
+fn viaduct_point_mass() -> String {
+    let source = include_str!("../../missions/viaduct-pier.mission");
+    let start = source.find("  vehicle").expect("a vehicle");
+    let end = start + source[start..].find("  }\n").expect("its end") + 4;
+    format!(
+        "{}  vehicle \"kinematic\" point_mass {{\n    endurance 18 min\n  }}\n{}",
+        &source[..start],
+        &source[end..]
+    )
+}
+
+#[test]
+fn isolated_point() {
+    let source = viaduct_point_mass();
+    let mission = missionc::check_source(&source).mission.expect("checks");
+    // P1-west: 1 m outside the clearance, facing the pier, with the 0.3 m/s forecast wind
+    // (1.4 x under the deck) pushing toward it.
+    let e = missionc::plan::compile(&mission).expect_err("P1-west is isolated");
+    match &e {
+        PlanError::Isolated {
+            point,
+            direction,
+            reason,
+        } => {
+            assert_eq!((point.as_str(), *direction), ("P1-west", "leaves"));
+            assert!(reason.is_some());
+        }
+        other => panic!("expected an isolated point, got {other:?}"),
+    }
+    insta::assert_snapshot!("plan__isolated_point", render(&source, e));
+}
+
+#[test]
+fn plan_errors() {
+    let leg = |source| PlanError::Leg {
+        from: "home".into(),
+        to: "P1".into(),
+        source,
+    };
+    let cases: Vec<(&str, PlanError)> = vec![
+        (
+            "plan__leg",
+            leg(LegFailure::Fast(GeometricError::PathBlocked {
+                obstacle: "pier".into(),
+            })),
+        ),
+        (
+            "plan__controller",
+            PlanError::Controller(SynthesisError::ZeroControlLimit { which: "turn_rate" }),
+        ),
+        (
+            "plan__blocked_leg",
+            PlanError::Blocked {
+                from: "P1".into(),
+                to: "P2".into(),
+            },
+        ),
+        (
+            "plan__endurance_broken",
+            PlanError::EnduranceBroken {
+                tour: vec!["home".into(), "P1".into(), "home".into()],
+                flight_time_s: 731.5,
+                endurance_s: 690.0,
+            },
+        ),
+    ];
+    for (name, e) in cases {
+        insta::assert_snapshot!(name, render("", e));
+    }
+}
+
+#[test]
+fn geometric_errors() {
+    let cases: Vec<(&str, GeometricError)> = vec![
+        (
+            "plan__geometric__unsupported_limits",
+            GeometricError::UnsupportedLimits {
+                what: "the turn rate must allow both directions",
+            },
+        ),
+        (
+            "plan__geometric__configuration_out_of_limits",
+            GeometricError::ConfigurationOutOfLimits {
+                end: "target",
+                what: "speed",
+            },
+        ),
+        (
+            "plan__geometric__wind_too_strong",
+            GeometricError::WindTooStrong { wind_mps: 14.5 },
+        ),
+        (
+            "plan__geometric__wind_no_convergence",
+            GeometricError::WindNoConvergence { residual_m: 0.25 },
+        ),
+        (
+            "plan__geometric__altitude_unreachable",
+            GeometricError::AltitudeUnreachable { dz_m: 120.0 },
+        ),
+        (
+            "plan__geometric__no_construction",
+            GeometricError::NoConstruction,
+        ),
+        (
+            "plan__geometric__path_blocked",
+            GeometricError::PathBlocked {
+                obstacle: "deck".into(),
+            },
+        ),
+    ];
+    for (name, e) in cases {
+        insta::assert_snapshot!(name, render("", e));
+    }
+}
+
+#[test]
+fn collocation_errors() {
+    let cases: Vec<(&str, CollocationError)> = vec![
+        (
+            "plan__collocation__infeasible",
+            CollocationError::Infeasible {
+                reason: "the QP subproblem is primal infeasible".into(),
+            },
+        ),
+        (
+            "plan__collocation__not_converged",
+            CollocationError::NotConverged {
+                iterations: 100,
+                defect_residual: 3.2e-4,
+                kkt_residual: 1.5e-2,
+            },
+        ),
+        (
+            "plan__collocation__reintegration",
+            CollocationError::Reintegration {
+                error_m: 0.42,
+                error: 0.01,
+                tolerance_m: 0.1,
+                tolerance: 0.01,
+            },
+        ),
+        (
+            "plan__collocation__verify",
+            CollocationError::Verify(Violation::Clearance {
+                index: 17,
+                obstacle: "pier".into(),
+                distance_m: 1.2,
+            }),
+        ),
+        (
+            "plan__collocation__invalid",
+            CollocationError::Invalid("N must be at least 2".into()),
+        ),
+    ];
+    for (name, e) in cases {
+        insta::assert_snapshot!(name, render("", e));
+    }
+}
+
+#[test]
+fn sim_errors() {
+    let cases: Vec<(&str, FlightError)> = vec![
+        (
+            "sim__controller",
+            FlightError::Controller(SynthesisError::NotAnAirship),
+        ),
+        (
+            "sim__autopilot",
+            FlightError::Autopilot(AutopilotError::NoVerticalMargin {
+                available_mps2: -0.8,
+            }),
+        ),
+        (
+            "sim__trim",
+            FlightError::Trim(TrimError::InvalidCondition {
+                speed_mps: 0.0,
+                path_angle_rad: 0.0,
+            }),
+        ),
+        ("sim__diverged", FlightError::Diverged { t_s: 412.25 }),
+    ];
+    for (name, e) in cases {
+        insta::assert_snapshot!(name, render("", e));
+    }
+    let plot = PlotError::Draw {
+        figure: "xy.svg".into(),
+        message: "the backend refused a path".into(),
+    };
+    insta::assert_snapshot!("sim__plot", render("", plot));
+}
