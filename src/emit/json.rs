@@ -87,6 +87,10 @@ pub struct Vehicle {
     pub kind: VehicleKindTag,
     /// `null` when the mission gives none.
     pub endurance_s: Option<Real>,
+    /// The battery reserve no tour may use (`vehicle { reserve }`, 0 by default): each tour's
+    /// `flight_time_s` is at most `endurance_s - reserve_s`. Absent reads as 0.
+    #[serde(default)]
+    pub reserve_s: Real,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -257,6 +261,7 @@ pub fn document(plan: &Plan) -> Document {
             name: plan.vehicle.name.clone(),
             kind: vehicle_kind(&plan.vehicle.kind),
             endurance_s: plan.vehicle.endurance_s.map(Real),
+            reserve_s: Real(plan.vehicle.reserve_s),
         },
         nodes: plan
             .nodes
