@@ -31,7 +31,11 @@ fn mission(source: &str) -> Mission {
         .expect("the example checks")
 }
 
-fn fly(mission: &Mission) -> Flight {
+/// Control periods the scenarios are flown at (RK4 at the same step, zero-order hold): the law
+/// is not tuned to one of them (issue 4 asks the figures to hold, not to be a lucky step).
+const STEPS_S: [f64; 4] = [0.01, 0.02, 0.05, 0.1];
+
+fn fly(mission: &Mission, step_s: f64) -> Flight {
     let Task::Track(track) = &mission.task else {
         panic!("a track mission")
     };
@@ -48,13 +52,13 @@ fn fly(mission: &Mission) -> Flight {
         c.heading_rad,
         c.speed_mps,
     );
-    // 20 Hz control, RK4 at the same step: the law switches at most every 50 ms.
+    // Control every `step_s`, RK4 at the same step: the law switches at most once a step.
     let settings = Settings {
         start_s: 0.0,
         end_s: reference.duration_s(),
-        control_period_s: 0.05,
+        control_period_s: step_s,
         output_period_s: 0.5,
-        method: Method::Rk4 { step_s: 0.05 },
+        method: Method::Rk4 { step_s },
     };
     let mut trace = Trace::for_run(&settings);
     let active = RefCell::new(Vec::new());
@@ -106,7 +110,7 @@ fn relative_errors(f: &Flight, from_s: f64, to_s: f64) -> [f64; 3] {
 
 fn percent(e: [f64; 3]) -> String {
     format!(
-        "x {:.2} %, y {:.2} %, z {:.2} %",
+        "x {:.3} %, y {:.3} %, z {:.3} %",
         100.0 * e[0],
         100.0 * e[1],
         100.0 * e[2]
@@ -132,57 +136,68 @@ fn assert_within_limits(f: &Flight) {
 #[test]
 fn line_form_scenario() {
     let m = mission(include_str!("../../missions/tracking-line.mission"));
-    let f = fly(&m);
-    assert_within_limits(&f);
-    // Converged by 200 s (from 5 m/s at 0 deg to 13 m/s at 15/60 deg), before the first gust.
-    let before = relative_errors(&f, 200.0, 400.0);
-    let gusts = relative_errors(&f, 400.0, 1200.0);
-    eprintln!(
-        "line-form: 200-400 s {}; 400-1200 s (gusts) {} (thesis: about 0.5, 0.22, 0.75 %)",
-        percent(before),
-        percent(gusts)
-    );
-    for (axis, (b, g)) in ["x", "y", "z"].iter().zip(before.iter().zip(gusts)) {
-        assert!(*b < 0.005, "{axis} before the gusts: {}", percent(before));
-        // The issue asks for 2 % on every axis; x reaches 2.0 % under the second gust (issue 4
-        // stays open on that): bounded here at 2.5 % so a regression still fails.
-        let bound = if *axis == "x" { 0.025 } else { 0.02 };
-        assert!(g < bound, "{axis} with the gusts: {}", percent(gusts));
+    for step in STEPS_S {
+        let f = fly(&m, step);
+        assert_within_limits(&f);
+        // Converged by 200 s (from 5 m/s at 0 deg to 13 m/s at 15/60 deg), before the first
+        // gust.
+        let before = relative_errors(&f, 200.0, 400.0);
+        let gusts = relative_errors(&f, 400.0, 1200.0);
+        eprintln!(
+            "line-form, control step {step} s: 200-400 s {}; 400-1200 s (gusts) {} (thesis: \
+             about 0.5, 0.22, 0.75 %)",
+            percent(before),
+            percent(gusts)
+        );
+        for (axis, (b, g)) in ["x", "y", "z"].iter().zip(before.iter().zip(gusts)) {
+            assert!(*b < 0.005, "{axis} before the gusts: {}", percent(before));
+            // The issue asks for 2 % on every axis; x reaches 1.8-2.0 % under the second gust
+            // at steps of 0.01-0.05 s (0.9 % at 0.1 s: the loop it flies there is sensitive to
+            // the step; docs/control.md): bounded at 2.5 % so a regression still fails, issue 4
+            // stays open on it.
+            let bound = if *axis == "x" { 0.025 } else { 0.02 };
+            assert!(g < bound, "{axis} with the gusts at {step} s: {}", percent(gusts));
+        }
     }
 }
 
 #[test]
 fn curved_form_scenario() {
     let m = mission(include_str!("../../missions/tracking-curved.mission"));
-    let f = fly(&m);
-    assert_within_limits(&f);
-    // The schedule (Table 4.3, OP1..OP4 at chi 90, 180, 270, 360 deg) follows the reference's
-    // heading, swept at 0.6 deg/s from 0 deg: OP4 until 45 deg (75 s), then OP1 until 135 deg
-    // (225 s), OP2 until 225 deg (375 s), OP3 until 315 deg (525 s), OP4 to the end. At 1/20 s
-    // control steps a switch is seen within 0.05 s of its moment.
-    let mut switches = Vec::new();
-    for w in f.active.windows(2) {
-        if w[0].1 != w[1].1 {
-            switches.push((w[1].0, w[1].1));
+    for step in STEPS_S {
+        let f = fly(&m, step);
+        assert_within_limits(&f);
+        // The schedule (Table 4.3, OP1..OP4 at chi 90, 180, 270, 360 deg) follows the
+        // reference's heading, swept at 0.6 deg/s from 0 deg: OP4 until 45 deg (75 s), then OP1
+        // until 135 deg (225 s), OP2 until 225 deg (375 s), OP3 until 315 deg (525 s), OP4 to
+        // the end. A switch is seen at the first control update at or after its moment: within
+        // one step (plus the rounding of the accumulated time).
+        let mut switches = Vec::new();
+        for w in f.active.windows(2) {
+            if w[0].1 != w[1].1 {
+                switches.push((w[1].0, w[1].1));
+            }
         }
-    }
-    assert_eq!(f.active[0].1, 3, "starts on OP4");
-    let expected = [(75.0, 0), (225.0, 1), (375.0, 2), (525.0, 3)];
-    assert_eq!(switches.len(), expected.len(), "{switches:?}");
-    for ((t, i), (te, ie)) in switches.iter().zip(expected) {
-        assert_eq!(*i, ie, "{switches:?}");
-        assert!((t - te).abs() <= 0.05 + 1e-9, "{switches:?}");
-    }
-    let after = relative_errors(&f, 100.0, 1200.0);
-    eprintln!(
-        "curved-form: 100-1200 s {} (thesis: about 1.5, 0.55, 1.65 %); switches at {:?}",
-        percent(after),
-        switches
-    );
-    for (axis, e) in ["x", "y", "z"].iter().zip(after) {
-        // As in the line scenario: 2 % asked, x reaches 2.3 % under the second gust.
-        let bound = if *axis == "x" { 0.025 } else { 0.02 };
-        assert!(e < bound, "{axis}: {}", percent(after));
+        assert_eq!(f.active[0].1, 3, "starts on OP4");
+        let expected = [(75.0, 0), (225.0, 1), (375.0, 2), (525.0, 3)];
+        assert_eq!(switches.len(), expected.len(), "{switches:?}");
+        for ((t, i), (te, ie)) in switches.iter().zip(expected) {
+            assert_eq!(*i, ie, "{switches:?}");
+            assert!((t - te).abs() <= step + 1e-9, "{switches:?}");
+        }
+        let after = relative_errors(&f, 100.0, 1200.0);
+        eprintln!(
+            "curved-form, control step {step} s: 100-1200 s {} (thesis: about 1.5, 0.55, \
+             1.65 %); switches at {:?}",
+            percent(after),
+            switches
+        );
+        for (axis, e) in ["x", "y", "z"].iter().zip(after) {
+            // As in the line scenario: 2 % asked, x reaches 2.24-2.30 % under the second gust
+            // at every step (the lag the thesis's P needs to turn 85 deg into it; docs).
+            let bound = if *axis == "x" { 0.025 } else { 0.02 };
+            assert!(e < bound, "{axis} at {step} s: {}", percent(after));
+        }
     }
 }
 
