@@ -156,7 +156,11 @@ fn line_form_scenario() {
             // the step; docs/control.md): bounded at 2.5 % so a regression still fails, issue 4
             // stays open on it.
             let bound = if *axis == "x" { 0.025 } else { 0.02 };
-            assert!(g < bound, "{axis} with the gusts at {step} s: {}", percent(gusts));
+            assert!(
+                g < bound,
+                "{axis} with the gusts at {step} s: {}",
+                percent(gusts)
+            );
         }
     }
 }
