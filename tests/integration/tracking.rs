@@ -189,18 +189,45 @@ fn curved_form_scenario() {
             assert_eq!(*i, ie, "{switches:?}");
             assert!((t - te).abs() <= step + 1e-9, "{switches:?}");
         }
-        let after = relative_errors(&f, 100.0, 1200.0);
+        // Three windows: the climbing turn with G1 (100-600 s), the reference's own step at
+        // 600 s (gamma 10 -> 0 deg, V 7 -> 13 m/s at once) and its recovery (600-700 s), and
+        // G2 (700-1200 s). At 600 s the air speed the reference needs in the forecast wind
+        // (1, 1, 0.5) m/s jumps from 6.02 to 12.05 m/s; the vehicle's ground speed along x is
+        // at most V + 1 m/s and V grows at most 1.25 m/s^2 from 6.02 m/s, so no law within the
+        // limits lags the reference's 13 m/s by less than dv^2 / (2 a) with
+        // dv = 13 - 1 - 6.02 = 5.98 m/s: 14.3 m of x, 2.17 % of the largest x reached (the
+        // circle's radius, 7 cos 10 deg 600 / (2 pi) = 658.3 m). The step window is printed
+        // and bounded apart from the gusts.
+        let turn = relative_errors(&f, 100.0, 600.0);
+        let step_window = relative_errors(&f, 600.0, 700.0);
+        let g2 = relative_errors(&f, 700.0, 1200.0);
         eprintln!(
-            "curved-form, control step {step} s: 100-1200 s {} (thesis: about 1.5, 0.55, \
-             1.65 %); switches at {:?}",
-            percent(after),
+            "curved-form, control step {step} s: 100-600 s (G1) {}; 600-700 s (reference \
+             step) {}; 700-1200 s (G2) {} (thesis, with the gusts: about 1.5, 0.55, 1.65 %); \
+             switches at {:?}",
+            percent(turn),
+            percent(step_window),
+            percent(g2),
             switches
         );
-        for (axis, e) in ["x", "y", "z"].iter().zip(after) {
+        // The speed step's lag is at least 14.3 m (above; 1 % slack for the bound's rounding)
+        // and within 10 % of it here.
+        let lag_bound = 5.98f64.powi(2) / 2.5 / 658.3;
+        assert!(
+            step_window[0] >= 0.99 * lag_bound && step_window[0] < 1.1 * lag_bound,
+            "x after the reference step at {step} s: {}",
+            percent(step_window)
+        );
+        for (axis, (a, b)) in ["x", "y", "z"].iter().zip(turn.iter().zip(g2)) {
             // As in the line scenario: 2 % asked, x reaches 2.24-2.30 % under the second gust
-            // at every step (the lag the thesis's P needs to turn 85 deg into it; docs).
+            // at every step (docs/control.md).
             let bound = if *axis == "x" { 0.025 } else { 0.02 };
-            assert!(e < bound, "{axis} at {step} s: {}", percent(after));
+            assert!(
+                *a < 0.02,
+                "{axis} in the turn at {step} s: {}",
+                percent(turn)
+            );
+            assert!(b < bound, "{axis} under G2 at {step} s: {}", percent(g2));
         }
     }
 }
