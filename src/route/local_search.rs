@@ -5,11 +5,15 @@
 //! prefix sums of load, service, forward travel and *backward* travel, so that the cost of a
 //! reversed segment is exact on an asymmetric matrix: reversal moves stay valid under asymmetry.
 //! Moves are skipped when neither tour changed since the client was last tried (HGS's
-//! `whenLastModified` / `whenLastTestRI`).
+//! `whenLastModified` / `whenLastTestRI`). After each pass over the clients, SWAP* between
+//! neighbouring tours (`swap_star`).
+
+mod swap_star;
 
 use super::instance::Instance;
 use super::penalty::Penalties;
 use super::rng::Rng;
+use swap_star::ThreeBest;
 
 /// A move is applied when it lowers the penalised cost by more than this (HGS: 1e-5).
 const IMPROVEMENT: f64 = 1e-6;
@@ -43,6 +47,8 @@ struct Route {
     /// Penalised cost.
     cost: f64,
     last_modified: u64,
+    /// Move count when SWAP* last tried this tour against the others.
+    last_swap_star: u64,
 }
 
 /// Reusable local-search state for one instance.
@@ -52,6 +58,14 @@ pub(crate) struct LocalSearch<'a> {
     nodes: Vec<Node>,
     routes: Vec<Route>,
     order: Vec<usize>,
+    /// Tours in the order SWAP* tries them (shuffled per run).
+    route_order: Vec<usize>,
+    /// SWAP* scratch, by client: removal gain and best insertions into the other tour.
+    removal: Vec<f64>,
+    /// `insertions[r * (n + 1) + u]`: u's best insertions into tour r, computed at move
+    /// `inserted_at[..]` (valid while tour r is unchanged, HGS's `whenLastCalculated`).
+    insertions: Vec<ThreeBest>,
+    inserted_at: Vec<u64>,
     moves: u64,
     penalties: Penalties,
 }
@@ -85,6 +99,10 @@ impl<'a> LocalSearch<'a> {
             neighbours,
             nodes: Vec::new(),
             routes: Vec::new(),
+            route_order: Vec::new(),
+            removal: vec![0.0; instance.clients() + 1],
+            insertions: Vec::new(),
+            inserted_at: Vec::new(),
             moves: 0,
             penalties: Penalties::initial(instance),
         }
@@ -102,6 +120,8 @@ impl<'a> LocalSearch<'a> {
         self.penalties = penalties;
         self.load(routes, route_count.max(routes.len()).max(1));
         rng.shuffle(&mut self.order);
+        self.route_order = (0..self.routes.len()).collect();
+        rng.shuffle(&mut self.route_order);
         for list in self.neighbours.iter_mut().skip(1) {
             if rng.below(4) == 0 {
                 rng.shuffle(list);
@@ -135,6 +155,11 @@ impl<'a> LocalSearch<'a> {
         for node in &mut self.nodes {
             node.last_tested = 0;
         }
+        self.insertions.clear();
+        self.insertions
+            .resize(count * (n + 1), ThreeBest::default());
+        self.inserted_at.clear();
+        self.inserted_at.resize(count * (n + 1), 0);
     }
 
     /// Makes tour `r` visit `seq` (client indices) and refreshes its data.
@@ -253,6 +278,9 @@ impl<'a> LocalSearch<'a> {
                     }
                 }
             }
+            if self.swap_star_phase(loop_id) {
+                completed = false;
+            }
             loop_id += 1;
         }
     }
@@ -349,6 +377,11 @@ impl<'a> LocalSearch<'a> {
             return self.delta_one(ru, self.routes[ru].travel + removed + inserted);
         }
         let (a, b) = (&self.routes[ru], &self.routes[rv]);
+        // Penalties are never negative: a travel increase at least the tours' current
+        // penalties cannot improve (HGS-CVRP's early pruning).
+        if removed + inserted >= a.cost - a.travel + b.cost - b.travel {
+            return 0.0;
+        }
         self.delta_two(
             ru,
             (a.travel + removed, a.load - load, a.service - service),
@@ -439,9 +472,12 @@ impl<'a> LocalSearch<'a> {
             let service = l.cum_service - f.cum_service + self.service(first);
             (load, service)
         };
+        let (a, b) = (&self.routes[ra], &self.routes[rb]);
+        if da + db >= a.cost - a.travel + b.cost - b.travel {
+            return 0.0;
+        }
         let (la, sa) = seg(ua, za);
         let (lb, sb) = seg(ub, zb);
-        let (a, b) = (&self.routes[ra], &self.routes[rb]);
         self.delta_two(
             ra,
             (a.travel + da, a.load - la + lb, a.service - sa + sb),
