@@ -6,7 +6,8 @@
 # checker (../shared/bench/peers/routing/check.py, when present) accepts every run's routes.
 # "CMTk nocap" rows drop the capacity (`--ignore-capacity`: duration + service only) and are
 # compared with the capacity-free references of ../shared/bench/routing/README.md.
-# Usage: [RUNS=3] bench/routing.sh [TIME1 TIME2]  (default 2 10). Runs one solve at a time.
+# Usage: [RUNS=3] [ONLY=REGEX] bench/routing.sh [TIME1 TIME2]  (default 2 10). Runs one solve at
+# a time. ONLY keeps the rows whose name matches the extended regex (e.g. ONLY='^CMT10').
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${ROUTING_BENCH:-../shared/bench/routing}
@@ -14,6 +15,7 @@ CHECK=../shared/bench/peers/routing/check.py
 T1=${1:-2}
 T2=${2:-10}
 RUNS=${RUNS:-3}
+ONLY=${ONLY:-}
 cargo build --release --quiet
 BIN=target/release/missionc
 TMP=$(mktemp -d)
@@ -55,6 +57,7 @@ echo "| instance | best-known | ${T1} s (median) | gap | ${T2} s (median) | gap 
 echo "| --- | ---: | ---: | ---: | ---: | ---: | --- |"
 echo "$ROWS" | while IFS='|' read -r name file flags ref; do
   [ -z "$name" ] && continue
+  if [ -n "$ONLY" ] && ! [[ $name =~ $ONLY ]]; then continue; fi
   row="| $name | $ref"
   verdict="-"
   [ -f "$CHECK" ] && verdict=ok

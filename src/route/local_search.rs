@@ -721,7 +721,7 @@ pub(crate) mod tests {
         Instance::new(m, service).unwrap()
     }
 
-    fn penalised(inst: &Instance, p: &Penalties, routes: &[Vec<usize>]) -> f64 {
+    pub(crate) fn penalised(inst: &Instance, p: &Penalties, routes: &[Vec<usize>]) -> f64 {
         routes
             .iter()
             .map(|r| {

@@ -83,7 +83,7 @@ impl LocalSearch<'_> {
                 }
                 #[cfg(test)]
                 let before = self.total();
-                if self.swap_star(ru, rv) {
+                if self.swap_star(ru, rv).is_some() {
                     #[cfg(test)]
                     self.assert_improved(before);
                     improved = true;
@@ -166,8 +166,9 @@ impl LocalSearch<'_> {
     }
 
     /// The best SWAP* between tours ru and rv (or relocation of one client to its best place in
-    /// the other tour); applied when it lowers the penalised cost.
-    fn swap_star(&mut self, ru: usize, rv: usize) -> bool {
+    /// the other tour); applied when it lowers the penalised cost. Returns the cost change
+    /// applied.
+    fn swap_star(&mut self, ru: usize, rv: usize) -> Option<f64> {
         self.preprocess_insertions(ru, rv);
         self.preprocess_insertions(rv, ru);
         let p = self.penalties;
@@ -236,19 +237,59 @@ impl LocalSearch<'_> {
             }
             v = self.nodes[v].next;
         }
-        if best.moves[0].is_none() {
-            return false;
-        }
+        best.moves[0]?;
         for (client, after) in best.moves.into_iter().flatten() {
             self.insert_after(client, after);
         }
-        self.applied(ru, rv)
+        self.applied(ru, rv);
+        Some(best.delta)
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::{asymmetric, penalised};
+    use super::super::{neighbours, Penalties};
     use super::*;
+    use crate::route::rng::Rng;
+
+    #[test]
+    fn swap_star_changes_the_cost_by_exactly_what_it_priced() {
+        // Random asymmetric instances with a binding duration limit, random tours: every
+        // applied SWAP* (or relocation) must change the recomputed penalised cost by the delta
+        // it was chosen for, keep every client once, and lower the cost.
+        let mut applied = 0;
+        for seed in 0..12 {
+            let inst = asymmetric(30, seed).with_max_duration(250.0).unwrap();
+            let mut p = Penalties::initial(&inst);
+            p.duration_weight = 5.0;
+            let mut rng = Rng::new(seed);
+            let mut tour: Vec<usize> = (1..=30).collect();
+            rng.shuffle(&mut tour);
+            let start: Vec<Vec<usize>> = tour.chunks(6).map(<[usize]>::to_vec).collect();
+            let mut ls = LocalSearch::new(&inst, neighbours(&inst, 10));
+            ls.penalties = p;
+            ls.load(&start, 5);
+            for ru in 0..5 {
+                for rv in ru + 1..5 {
+                    let before = penalised(&inst, &p, &ls.export());
+                    let Some(delta) = ls.swap_star(ru, rv) else {
+                        continue;
+                    };
+                    applied += 1;
+                    let routes = ls.export();
+                    let after = penalised(&inst, &p, &routes);
+                    // Sums of a few dozen arcs of size ~100: 1e-9 relative is ample.
+                    assert!((after - before - delta).abs() < 1e-7, "{after} - {before} != {delta}");
+                    assert!(delta < 0.0);
+                    let mut flat = routes.concat();
+                    flat.sort_unstable();
+                    assert_eq!(flat, (1..=30).collect::<Vec<_>>());
+                }
+            }
+        }
+        assert!(applied >= 20, "only {applied} moves applied");
+    }
 
     #[test]
     fn three_best_keeps_the_three_cheapest_in_order() {
