@@ -280,7 +280,10 @@ mod tests {
                     let routes = ls.export();
                     let after = penalised(&inst, &p, &routes);
                     // Sums of a few dozen arcs of size ~100: 1e-9 relative is ample.
-                    assert!((after - before - delta).abs() < 1e-7, "{after} - {before} != {delta}");
+                    assert!(
+                        (after - before - delta).abs() < 1e-7,
+                        "{after} - {before} != {delta}"
+                    );
                     assert!(delta < 0.0);
                     let mut flat = routes.concat();
                     flat.sort_unstable();
@@ -297,7 +300,11 @@ mod tests {
         for (cost, after) in [(5.0, 1), (2.0, 2), (7.0, 3), (1.0, 4), (3.0, 5)] {
             best.offer(cost, after);
         }
-        assert_eq!(best.cost, [1.0, 2.0, 3.0]);
+        // The costs are copied, never computed: compare them exactly.
+        assert_eq!(
+            best.cost.map(f64::to_bits),
+            [1.0, 2.0, 3.0].map(f64::to_bits)
+        );
         assert_eq!(best.after, [4, 2, 5]);
     }
 }
