@@ -16,6 +16,7 @@ mod dynamics;
 mod guess;
 mod obstacles;
 mod qp;
+mod search;
 mod setup;
 mod sqp;
 #[cfg(test)]
@@ -26,9 +27,8 @@ mod verify;
 use crate::plan::trajectory::{self, LegProblem, Sample, Tolerance, Trajectory, Violation};
 use dynamics::Model;
 use nalgebra::Vector3;
-use rayon::prelude::*;
-use setup::{build, initial, lower_bound_s, phases};
-use sqp::{Failure, Nlp, Outcome};
+use setup::lower_bound_s;
+use sqp::{Nlp, Outcome};
 use std::f64::consts::TAU;
 
 /// The collocation scheme.
@@ -224,59 +224,19 @@ pub fn solve(
         if hyp > options.intervals.saturating_sub(1) {
             break;
         }
-        let phases = phases(problem, &breaks, hyp, options.intervals);
-        let one = |k: i32| -> (usize, Result<Solution, CollocationError>) {
-            let chi_f = base + TAU * f64::from(k);
-            let nlp = build(problem, options, model, phases.clone(), chi_f);
-            let z0 = initial(problem, &nlp, chi_f, initial_guess);
-            match nlp.solve(z0, &settings(options)) {
-                Ok(out) => (out.iterations, finish(problem, &nlp, out, k, options)),
-                Err(Failure::Infeasible { iteration }) => (
-                    iteration,
-                    Err(CollocationError::Infeasible {
-                        reason: format!(
-                            "the linearised subproblem has no solution (SQP iteration \
-                             {iteration}, winding {k}, {} wind phase(s))",
-                            hyp + 1
-                        ),
-                    }),
-                ),
-                Err(Failure::NotConverged(out)) => (
-                    out.iterations,
-                    Err(CollocationError::NotConverged {
-                        iterations: out.iterations,
-                        defect_residual: out.defect_residual,
-                        kkt_residual: out.kkt_residual,
-                    }),
-                ),
-            }
+        let leg = search::Leg {
+            problem,
+            options,
+            model,
+            base,
+            breaks: &breaks,
+            guess: initial_guess,
         };
-        // The shortest winding first; the others that its duration does not rule out in
-        // parallel (independent programs; the choice below does not depend on their order).
-        let mut results = Vec::with_capacity(windings.len());
-        if let Some(&(_, k)) = windings.first() {
-            results.push(one(k));
-        }
-        let bound = results
-            .first()
-            .and_then(|(_, r)| r.as_ref().ok())
-            .map_or(f64::INFINITY, |s| s.duration_s);
-        let rest: Vec<i32> = windings
-            .iter()
-            .skip(1)
-            .filter(|(turn_bound_s, _)| *turn_bound_s < bound)
-            .map(|(_, k)| *k)
-            .collect();
-        results.extend(rest.par_iter().map(|k| one(*k)).collect::<Vec<_>>());
-        let tried: Vec<i32> = windings
-            .first()
-            .map(|w| w.1)
-            .into_iter()
-            .chain(rest)
-            .collect();
+        let (results, spent) = leg.hypothesis(hyp, &windings);
+        total_iterations += spent;
         let mut best: Option<Solution> = None;
         let mut failed = Vec::new();
-        for (k, (iterations, r)) in tried.into_iter().zip(results) {
+        for (k, iterations, r) in results {
             total_iterations += iterations;
             if r.is_err() {
                 failed.push(k);
@@ -322,6 +282,7 @@ fn settings(o: &Options) -> sqp::Settings {
         tol_defect: o.tol_defect,
         tol_kkt: o.tol_kkt,
         tol_step: o.tol_step,
+        rho0: 1.0,
     }
 }
 
@@ -371,31 +332,7 @@ fn finish(
 ) -> Result<Solution, CollocationError> {
     let tr = &nlp.tr;
     let z = &out.z;
-    let times = tr.times(z);
-    let samples = (0..tr.points.len())
-        .map(|p| {
-            let (xc, uc) = (tr.x_col(p), tr.u_col(p));
-            match tr.model {
-                Model::Spatial => Sample {
-                    t_s: times[p],
-                    position_m: Vector3::new(z[xc], z[xc + 1], z[xc + 2]),
-                    path_angle_rad: z[xc + 3],
-                    heading_rad: z[xc + 4],
-                    speed_mps: z[xc + 5],
-                    control: Vector3::new(z[uc], z[uc + 1], z[uc + 2]),
-                },
-                Model::Planar => Sample {
-                    t_s: times[p],
-                    position_m: Vector3::new(z[xc], z[xc + 1], nlp.altitude_m),
-                    path_angle_rad: 0.0,
-                    heading_rad: z[xc + 2],
-                    speed_mps: z[xc + 3],
-                    control: Vector3::new(0.0, z[uc], z[uc + 1]),
-                },
-            }
-        })
-        .collect();
-    let trajectory = Trajectory { samples };
+    let trajectory = trajectory_of(nlp, z);
     let (error_m, error) = verify::reintegration_error(tr, z, problem.limits);
     if !(error_m <= options.reintegration_tol_m && error <= options.reintegration_tol) {
         return Err(CollocationError::Reintegration {
@@ -420,4 +357,35 @@ fn finish(
         total_iterations: out.iterations,
         failed_windings: Vec::new(),
     })
+}
+
+/// The samples of `z`: every collocation point, projected on nothing (the bounds hold at a
+/// solution of the program).
+fn trajectory_of(nlp: &Nlp, z: &[f64]) -> Trajectory {
+    let tr = &nlp.tr;
+    let times = tr.times(z);
+    let samples = (0..tr.points.len())
+        .map(|p| {
+            let (xc, uc) = (tr.x_col(p), tr.u_col(p));
+            match tr.model {
+                Model::Spatial => Sample {
+                    t_s: times[p],
+                    position_m: Vector3::new(z[xc], z[xc + 1], z[xc + 2]),
+                    path_angle_rad: z[xc + 3],
+                    heading_rad: z[xc + 4],
+                    speed_mps: z[xc + 5],
+                    control: Vector3::new(z[uc], z[uc + 1], z[uc + 2]),
+                },
+                Model::Planar => Sample {
+                    t_s: times[p],
+                    position_m: Vector3::new(z[xc], z[xc + 1], nlp.altitude_m),
+                    path_angle_rad: 0.0,
+                    heading_rad: z[xc + 2],
+                    speed_mps: z[xc + 3],
+                    control: Vector3::new(0.0, z[uc], z[uc + 1]),
+                },
+            }
+        })
+        .collect();
+    Trajectory { samples }
 }

@@ -28,6 +28,9 @@ use super::transcription::Transcription;
 use crate::ir::Shape;
 use nalgebra::{DMatrix, Vector3};
 
+/// Cap of the proximal weight `rho` (the trust region at its smallest).
+const RHO_MAX: f64 = 1e8;
+
 /// The nonlinear program of one heading winding and one wind hypothesis.
 pub(crate) struct Nlp<'a> {
     pub tr: Transcription,
@@ -54,6 +57,9 @@ pub(crate) struct Settings {
     pub tol_defect: f64,
     pub tol_kkt: f64,
     pub tol_step: f64,
+    /// Initial proximal weight `rho`: 1 from a rough guess; small from a point near the
+    /// optimum (a coarse grid's solution), whose full steps need no damping.
+    pub rho0: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -279,6 +285,13 @@ impl Nlp<'_> {
         self.tr.total(z) / self.time_scale_s + mu * self.violation(c, &g).0
     }
 
+    /// Largest defect, terminal error or clearance violation at `z`.
+    pub(crate) fn infeasibility(&self, z: &[f64]) -> f64 {
+        let mut c = vec![0.0; self.n_eq()];
+        self.equalities(z, &mut c);
+        self.violation(&c, &self.clearances(z)).1
+    }
+
     /// Runs SQP from `z0` (projected on the bounds first).
     pub(crate) fn solve(&self, z0: Vec<f64>, s: &Settings) -> Result<Outcome, Failure> {
         let n = self.tr.n_vars();
@@ -303,7 +316,7 @@ impl Nlp<'_> {
         let mut a_trip = Vec::new();
         let mut p_trip = Vec::new();
         let mut qp: Option<Subproblem> = None;
-        let (mut mu, mut rho) = (1.0_f64, 1.0_f64);
+        let (mut mu, mut rho) = (1.0_f64, s.rho0);
         let mut last_step = f64::INFINITY;
         let mut last_decrease = f64::INFINITY;
         let mut outcome = Outcome {
@@ -380,10 +393,15 @@ impl Nlp<'_> {
                 Ok(step) => step,
                 Err(QpFailure::Infeasible) => return Err(Failure::Infeasible { iteration: it }),
                 Err(QpFailure::Numerical) => {
-                    rho = (rho * 10.0).min(1e8);
+                    if rho >= RHO_MAX {
+                        // The next QP would be this one again (same z, multipliers, mu, rho).
+                        break;
+                    }
+                    rho = (rho * 10.0).min(RHO_MAX);
                     continue;
                 }
             };
+            let mu_before = mu;
             let slack: f64 = step.p[n..].iter().map(|v| v.abs()).sum();
             let lam = step
                 .y_defects
@@ -464,16 +482,27 @@ impl Nlp<'_> {
                     rho = if alpha >= 1.0 {
                         (rho * 0.2).max(1e-8)
                     } else if alpha < 0.25 {
-                        (rho * 4.0).min(1e8)
+                        (rho * 4.0).min(RHO_MAX)
                     } else {
                         rho
                     };
                 }
                 None => {
+                    // Stalled: nothing moved, and the next QP would be this one again (same
+                    // z, multipliers, penalty and proximal weight, which are at their caps),
+                    // so would every later iteration: give up now rather than at
+                    // `max_iterations`.
+                    if rho >= RHO_MAX
+                        && mu == mu_before
+                        && y == step.y_defects
+                        && nu == step.y_clearance
+                    {
+                        break;
+                    }
                     // The multipliers still carry the curvature the next QP needs.
                     y = step.y_defects;
                     nu = step.y_clearance;
-                    rho = (rho * 10.0).min(1e8);
+                    rho = (rho * 10.0).min(RHO_MAX);
                 }
             }
         }

@@ -1,0 +1,261 @@
+//! The windings of one wind hypothesis, solved by grid continuation and screened on the
+//! coarse grid.
+//!
+//! 1. Coarse grid (`N / COARSE_DIVISOR` intervals, from the caller's starting point): the
+//!    winding with the shortest turn first, then in parallel the others whose turn alone
+//!    (at the largest turn rate, a lower bound on their duration) is shorter than its coarse
+//!    duration with the screening margin.
+//! 2. Fine grid (`N` intervals): the windings whose coarse duration is within
+//!    `SCREEN_MARGIN` of the best coarse one, in parallel, each from its coarse optimum
+//!    (Betts, *Practical Methods for Optimal Control*, 4.7: a coarse solution starts the
+//!    finer mesh) with a small initial proximal weight.
+//! 3. When no winding converges on the fine grid this way (or the grid is too small to
+//!    coarsen), every winding is solved there from the caller's starting point, as without
+//!    continuation: the shortest turn first, then those its duration does not rule out.
+//!
+//! A starting point that already solves the fine program (a solution given back) skips the
+//! continuation and the screening: step 3 from it.
+//!
+//! The trapezoidal discretisation error of the duration at N / 4 is about 0.1-0.2 % on the
+//! bridge legs and the thesis scenarios (`docs/planning.md`, "Direct collocation"), so the
+//! 5 % margin keeps every winding that can win on the fine grid. A winding that fails on the
+//! coarse grid is counted as failed when another one was solved there (the coarse program
+//! has the fine one's constraints at fewer points: it is the easier of the two).
+
+use super::dynamics::Model;
+use super::setup::{build, initial, phases};
+use super::sqp::{self, Failure, Nlp, Outcome};
+use super::{finish, settings, trajectory_of, CollocationError, Options, Solution};
+use crate::plan::trajectory::{LegProblem, Trajectory};
+use rayon::prelude::*;
+use std::f64::consts::TAU;
+
+/// A coarse grid has the fine one's intervals divided by this.
+const COARSE_DIVISOR: usize = 4;
+/// Fewest intervals of a coarse grid.
+const MIN_COARSE_INTERVALS: usize = 10;
+/// Windings whose coarse duration is within this fraction of the best are refined.
+const SCREEN_MARGIN: f64 = 0.05;
+/// Convergence tolerances of the coarse programs (defects in m, rad, m/s; scaled KKT
+/// residual): their optimum is only a starting point and a screening duration, which these
+/// move by far less than `SCREEN_MARGIN`; the fine program is held to the caller's.
+const COARSE_TOL: f64 = 1e-6;
+const COARSE_TOL_KKT: f64 = 1e-3;
+/// A starting point within this infeasibility (m, rad, m/s) of the fine program is a solution
+/// of it: the fast generator's legs, sampled every 0.1 s and interpolated, miss the
+/// trapezoidal defects by 0.05 or more on the bridge legs.
+const SOLVED_GUESS_TOL: f64 = 1e-6;
+/// Initial proximal weight of a fine program started from its coarse optimum: its first
+/// steps are short corrections that need no damping (`rho = 1` from a rough guess).
+const WARM_RHO0: f64 = 1e-3;
+
+/// One leg: what every winding and grid shares.
+pub(super) struct Leg<'a> {
+    pub problem: &'a LegProblem<'a>,
+    pub options: &'a Options,
+    pub model: Model,
+    /// The target heading's representative nearest the initial heading, rad.
+    pub base: f64,
+    /// Switching times of the forecast after the leg's start, relative to it, s.
+    pub breaks: &'a [f64],
+    pub guess: Option<&'a Trajectory>,
+}
+
+/// A coarse optimum: its duration, s, and samples.
+type Coarse = (f64, Trajectory);
+
+/// What the windings of one hypothesis gave: `(winding, SQP iterations, result)` for every
+/// winding tried, in a fixed order (the choice among them does not depend on it).
+pub(super) type Results = Vec<(i32, usize, Result<Solution, CollocationError>)>;
+
+impl Leg<'_> {
+    fn program(&self, hyp: usize, intervals: usize, k: i32) -> (Nlp<'_>, f64) {
+        let chi_f = self.base + TAU * f64::from(k);
+        let o = Options {
+            intervals,
+            ..*self.options
+        };
+        let phases = phases(self.problem, self.breaks, hyp, intervals);
+        (build(self.problem, &o, self.model, phases, chi_f), chi_f)
+    }
+
+    /// One SQP run: the iterations and the outcome.
+    fn run(
+        &self,
+        nlp: &Nlp,
+        chi_f: f64,
+        start: Option<&Trajectory>,
+        s: &sqp::Settings,
+    ) -> Result<Outcome, Failure> {
+        let z0 = initial(self.problem, nlp, chi_f, start);
+        nlp.solve(z0, s)
+    }
+
+    /// Whether the caller's starting point already meets the fine program of winding `k`
+    /// (e.g. a solution on this grid, given back as a warm start): continuation would only
+    /// move it away.
+    fn guess_solves(&self, hyp: usize, k: i32) -> bool {
+        self.guess.is_some() && {
+            let (nlp, chi_f) = self.program(hyp, self.options.intervals, k);
+            let z0 = initial(self.problem, &nlp, chi_f, self.guess);
+            nlp.infeasibility(&z0) <= SOLVED_GUESS_TOL
+        }
+    }
+
+    /// The coarse optimum of winding `k`: iterations, and its duration and samples.
+    fn coarse(&self, hyp: usize, n: usize, k: i32) -> (usize, Result<Coarse, CollocationError>) {
+        let (nlp, chi_f) = self.program(hyp, n, k);
+        let s = sqp::Settings {
+            tol_defect: COARSE_TOL,
+            tol_kkt: COARSE_TOL_KKT,
+            tol_step: COARSE_TOL,
+            ..settings(self.options)
+        };
+        match self.run(&nlp, chi_f, self.guess, &s) {
+            Ok(out) => (
+                out.iterations,
+                Ok((nlp.tr.total(&out.z), trajectory_of(&nlp, &out.z))),
+            ),
+            Err(f) => failure(f, hyp, k),
+        }
+    }
+
+    /// Winding `k` on the fine grid from `start`, checked (re-integration, `verify`).
+    fn fine(
+        &self,
+        hyp: usize,
+        k: i32,
+        start: Option<&Trajectory>,
+        rho0: f64,
+    ) -> (usize, Result<Solution, CollocationError>) {
+        let (nlp, chi_f) = self.program(hyp, self.options.intervals, k);
+        let s = sqp::Settings {
+            rho0,
+            ..settings(self.options)
+        };
+        match self.run(&nlp, chi_f, start, &s) {
+            Ok(out) => (
+                out.iterations,
+                finish(self.problem, &nlp, out, k, self.options),
+            ),
+            Err(f) => failure(f, hyp, k),
+        }
+    }
+
+    /// Every winding of hypothesis `hyp` (module doc). `windings`: `(turn bound s, k)`,
+    /// shortest turn first. Also the SQP iterations spent on coarse grids that no result
+    /// carries (when the fine grid was solved again without continuation).
+    pub(super) fn hypothesis(&self, hyp: usize, windings: &[(f64, i32)]) -> (Results, usize) {
+        let n = self.options.intervals / COARSE_DIVISOR;
+        let mut out: Results = Vec::with_capacity(windings.len());
+        let mut spent = 0;
+        let solved_guess = windings.iter().any(|&(_, k)| self.guess_solves(hyp, k));
+        if !solved_guess && n >= MIN_COARSE_INTERVALS.max(2 * (hyp + 1)) {
+            let mut coarse = Vec::with_capacity(windings.len());
+            if let Some(&(_, k)) = windings.first() {
+                coarse.push((k, self.coarse(hyp, n, k)));
+            }
+            let bound = coarse
+                .first()
+                .and_then(|(_, (_, c))| c.as_ref().ok())
+                .map_or(f64::INFINITY, |(t, _)| t * (1.0 + SCREEN_MARGIN));
+            let rest: Vec<i32> = windings
+                .iter()
+                .skip(1)
+                .filter(|(turn_bound_s, _)| *turn_bound_s < bound)
+                .map(|(_, k)| *k)
+                .collect();
+            coarse.extend(
+                rest.par_iter()
+                    .map(|&k| (k, self.coarse(hyp, n, k)))
+                    .collect::<Vec<_>>(),
+            );
+            let best = coarse
+                .iter()
+                .filter_map(|(_, (_, c))| c.as_ref().ok().map(|(t, _)| *t))
+                .fold(f64::INFINITY, f64::min);
+            let picked: Vec<(i32, usize, &Trajectory)> = coarse
+                .iter()
+                .filter_map(|(k, (it, c))| match c {
+                    Ok((t, traj)) if *t <= best * (1.0 + SCREEN_MARGIN) => Some((*k, *it, traj)),
+                    _ => None,
+                })
+                .collect();
+            let refined: Results = picked
+                .par_iter()
+                .map(|&(k, it, traj)| {
+                    let (fine_it, r) = self.fine(hyp, k, Some(traj), WARM_RHO0);
+                    (k, it + fine_it, r)
+                })
+                .collect();
+            // A converged winding that misses the re-integration would miss it from any
+            // start (the grid is too coarse: the caller refines it), so only convergence
+            // failures are retried without continuation.
+            let settled = refined
+                .iter()
+                .any(|(_, _, r)| matches!(r, Ok(_) | Err(CollocationError::Reintegration { .. })));
+            if settled {
+                out.extend(refined);
+                // Windings that failed on the coarse grid count as failed; the screened-out
+                // ones were slower.
+                for (k, (it, c)) in coarse {
+                    match c {
+                        Err(e) => out.push((k, it, Err(e))),
+                        Ok(_) if !out.iter().any(|o| o.0 == k) => spent += it,
+                        Ok(_) => {}
+                    }
+                }
+                return (out, spent);
+            }
+            spent += coarse.iter().map(|(_, (it, _))| it).sum::<usize>();
+            spent += refined.iter().map(|(_, it, _)| it).sum::<usize>();
+        }
+        // Without continuation: the shortest turn first, the others its duration does not
+        // rule out in parallel.
+        let Some(&(_, first)) = windings.first() else {
+            return (out, spent);
+        };
+        let (it, r) = self.fine(hyp, first, self.guess, 1.0);
+        let bound = r.as_ref().map_or(f64::INFINITY, |s| s.duration_s);
+        out.push((first, it, r));
+        let rest: Vec<i32> = windings
+            .iter()
+            .skip(1)
+            .filter(|(turn_bound_s, _)| *turn_bound_s < bound)
+            .map(|(_, k)| *k)
+            .collect();
+        out.extend(
+            rest.par_iter()
+                .map(|&k| {
+                    let (it, r) = self.fine(hyp, k, self.guess, 1.0);
+                    (k, it, r)
+                })
+                .collect::<Vec<_>>(),
+        );
+        (out, spent)
+    }
+}
+
+/// The diagnostic of a failed SQP run, with its iterations.
+fn failure<T>(f: Failure, hyp: usize, k: i32) -> (usize, Result<T, CollocationError>) {
+    match f {
+        Failure::Infeasible { iteration } => (
+            iteration,
+            Err(CollocationError::Infeasible {
+                reason: format!(
+                    "the linearised subproblem has no solution (SQP iteration \
+                     {iteration}, winding {k}, {} wind phase(s))",
+                    hyp + 1
+                ),
+            }),
+        ),
+        Failure::NotConverged(out) => (
+            out.iterations,
+            Err(CollocationError::NotConverged {
+                iterations: out.iterations,
+                defect_residual: out.defect_residual,
+                kkt_residual: out.kkt_residual,
+            }),
+        ),
+    }
+}
