@@ -7,9 +7,11 @@
 //! boundary configurations and the clearance from every obstacle ([`obstacles`]). The program
 //! is solved by SQP ([`sqp`]) whose convex subproblems are sparse QPs solved by clarabel
 //! ([`qp`]). The heading is an angle: the target heading is tried with a few windings
-//! `chi_f + 2 pi k` and the fastest is kept. Every result is re-integrated with RK4
-//! ([`verify`]) and passed through [`crate::plan::trajectory::verify`]; failures are
-//! diagnostics, never a silent bad trajectory. Method and choices: `docs/planning.md`,
+//! `chi_f + 2 pi k` and the fastest is kept: each first on a coarse grid, whose optimum starts
+//! the fine one, and only those near the best coarse duration refined ([`search`]). Every
+//! result is re-integrated with RK4 ([`verify`]) and passed through
+//! [`crate::plan::trajectory::verify`]; failures are diagnostics, never a silent bad
+//! trajectory. Method and choices: `docs/planning.md`,
 //! "Direct collocation".
 
 mod dynamics;
@@ -103,7 +105,7 @@ pub struct Solution {
     /// Samples at every collocation point (nodes, and midpoints for Hermite-Simpson).
     pub trajectory: Trajectory,
     pub duration_s: f64,
-    /// SQP iterations of the winning winding.
+    /// SQP iterations of the winning winding on the fine grid (its coarse grid's not counted).
     pub iterations: usize,
     /// Largest defect or clearance violation at the solution.
     pub defect_residual: f64,
@@ -119,8 +121,8 @@ pub struct Solution {
     pub phase_durations_s: Vec<f64>,
     /// SQP iterations over every winding and wind hypothesis tried.
     pub total_iterations: usize,
-    /// Windings of the winning wind hypothesis that failed (did not converge, or were
-    /// refused by the checks): the result is the fastest of the others, so a failed winding
+    /// Windings of the winning wind hypothesis that failed (did not converge on the coarse or
+    /// the fine grid, or were refused by the checks): the result is the fastest of the others, so a failed winding
     /// could have been faster.
     pub failed_windings: Vec<i32>,
 }
@@ -171,7 +173,8 @@ pub enum CollocationError {
 
 /// Flies `problem` in minimum time. `initial_guess` (e.g. the geometric generator's
 /// trajectory) is the warm start; without it, the straight-line policy of [`guess`].
-/// Windings after the first are solved in parallel (rayon's global pool).
+/// Windings after the first are solved in parallel (rayon's global pool), on the coarse
+/// grid and then on the fine one ([`search`]).
 pub fn solve(
     problem: &LegProblem,
     options: &Options,

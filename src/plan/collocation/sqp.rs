@@ -493,7 +493,7 @@ impl Nlp<'_> {
                     // so would every later iteration: give up now rather than at
                     // `max_iterations`.
                     if rho >= RHO_MAX
-                        && mu == mu_before
+                        && mu <= mu_before
                         && y == step.y_defects
                         && nu == step.y_clearance
                     {
