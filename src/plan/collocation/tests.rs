@@ -454,3 +454,48 @@ fn attitude_hessians_match_differences_of_the_jacobian() {
         }
     }
 }
+
+/// A bridge leg (`missions/bridge-inspection.mission`, "P3 south" to "soffit span 3") whose
+/// winding k = +1 does not converge: its SQP
+/// gets stuck at a point it cannot leave (penalty and proximal weight at their caps), which
+/// the stall test ends long before the iteration budget. The leg is still solved by another
+/// winding.
+#[test]
+fn a_stalled_winding_stops_before_the_iteration_budget() {
+    let m = mission(include_str!("../../../missions/bridge-inspection.mission"));
+    let node = |name: &str| match &m.task {
+        crate::ir::Task::Inspect(w) => match w.iter().find(|n| n.name == name) {
+            Some(n) => n.config,
+            None => panic!("no point {name}"),
+        },
+        _ => panic!("not an inspection mission"),
+    };
+    let wind = WindField::new(&m.wind);
+    let p = LegProblem {
+        from: node("P3 south"),
+        to: node("soffit span 3"),
+        limits: &m.limits,
+        wind: &wind,
+        start_s: 0.0,
+        obstacles: &m.obstacles,
+    };
+    let o = Options::from_planner(&m.planner);
+    match solve(&p, &o, crate::plan::geometric::plan(&p).ok().as_ref()) {
+        Ok(s) => {
+            assert!(
+                !s.failed_windings.is_empty(),
+                "{:?} {}",
+                s.failed_windings,
+                s.total_iterations
+            );
+            // Without the stall test the failed winding alone runs the whole budget (it does
+            // on this leg); with it, every winding together stays below one budget.
+            assert!(
+                s.total_iterations < o.max_iterations,
+                "{} iterations",
+                s.total_iterations
+            );
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
