@@ -8,6 +8,18 @@
 use crate::span::Span;
 use nalgebra::{Vector2, Vector3};
 
+/// Headings are angles: any value is normalised to `[0, 2 pi)`.
+pub fn normalise_heading(heading_rad: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let h = heading_rad.rem_euclid(tau);
+    // rem_euclid can round up to exactly 2 pi for tiny negative inputs.
+    if h >= tau {
+        0.0
+    } else {
+        h
+    }
+}
+
 /// A closed interval `[min, max]` with `min < max`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Interval {

@@ -4,27 +4,17 @@ use super::error::CheckError;
 use super::fields::{self, Clauses};
 use super::schema;
 use super::values::{Reader, Sign};
-use crate::ir::{ConfigSpans, Configuration, Node, SegmentKind, Track, TrackSegment};
+use crate::ir::{
+    normalise_heading, ConfigSpans, Configuration, Node, SegmentKind, Track, TrackSegment,
+};
 use crate::syntax::ast::Statement;
 use crate::units::Dim;
-use std::f64::consts::TAU;
 
 /// Path angle, heading and speed of a configuration, in SI.
 pub struct Attitude {
     pub path_angle_rad: f64,
     pub heading_rad: f64,
     pub speed_mps: f64,
-}
-
-/// Headings are angles: any value is accepted and normalised to `[0, 2 pi)`.
-pub fn normalise_heading(heading_rad: f64) -> f64 {
-    let h = heading_rad.rem_euclid(TAU);
-    // rem_euclid can round up to exactly TAU for tiny negative inputs.
-    if h >= TAU {
-        0.0
-    } else {
-        h
-    }
 }
 
 fn missing(r: &mut Reader<'_>, stmt: &Statement, field: &str, example: &str) {

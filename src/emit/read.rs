@@ -116,10 +116,14 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
                     ),
                 ));
             }
-            if leg.departure_yaw_s.0 < 0.0 {
+            let yaw = leg.departure_yaw_s.0;
+            if yaw < 0.0 || (yaw > 0.0 && !crate::plan::hover::hovers(mission)) {
                 return Err(invalid(
                     &format!("{path}.departure_yaw_s"),
-                    "a yaw time cannot be negative".to_string(),
+                    format!(
+                        "a yaw on the spot of {yaw} s: only a hovering vehicle yaws before a \
+                         leg, never for a negative time"
+                    ),
                 ));
             }
             legs.push(Leg {

@@ -418,16 +418,18 @@ pub(crate) fn plan_leg(
         source,
     };
     let node = &nodes[from];
-    let may_yaw = hover::may_yaw(mission, node.role == NodeRole::Base, node.dwell_s);
+    let mut fast = geometric::plan(&problem);
     let mut departure_yaw_s = 0.0;
-    if may_yaw {
-        if let Ok((d, _)) = hover::departure(&problem, true, hover::yaw_rate_radps(mission)) {
+    let yaw_may_help = fast.as_ref().is_err_and(hover::heading_may_help);
+    if yaw_may_help && hover::may_yaw(mission, node.role == NodeRole::Base, node.dwell_s) {
+        if let Some((d, _)) = hover::yawed(&problem, hover::yaw_rate_radps(mission)) {
             problem.from = d.config(&node.config);
             problem.start_s += d.yaw_s;
             departure_yaw_s = d.yaw_s;
+            fast = geometric::plan(&problem);
         }
     }
-    let (method, trajectory) = leg_by_method(mission, &problem, on_failure, leg_error)?;
+    let (method, trajectory) = leg_by_method(mission, &problem, fast, on_failure, leg_error)?;
     Ok(PlannedLeg {
         method,
         trajectory,
@@ -435,14 +437,15 @@ pub(crate) fn plan_leg(
     })
 }
 
-/// The leg of `problem` by the mission's method (see [`OnCollocationFailure`]).
+/// The leg of `problem` by the mission's method (see [`OnCollocationFailure`]), given its fast
+/// trajectory.
 fn leg_by_method(
     mission: &Mission,
     problem: &LegProblem,
+    fast: Result<Trajectory, GeometricError>,
     on_failure: OnCollocationFailure,
     leg_error: impl Fn(LegFailure) -> PlanError,
 ) -> Result<(TrajectoryMethod, Trajectory), PlanError> {
-    let fast = geometric::plan(problem);
     Ok(match (mission.planner.trajectory, on_failure) {
         (TrajectoryMethod::Fast, _) => (
             TrajectoryMethod::Fast,
@@ -569,17 +572,16 @@ pub(crate) mod tests {
             let heading = leg.trajectory.samples[0].heading_rad;
             let turn = crate::control::rclf::wrap_angle(heading - point.heading_rad).abs();
             assert!(
-                (turn / hover::yaw_rate_radps(mission) - leg.departure_yaw_s).abs() < 1e-9,
+                (turn - leg.departure_yaw_s * hover::yaw_rate_radps(mission)).abs() < 1e-9,
                 "{}: yaw {} s for a turn of {turn} rad",
                 mission.name,
                 leg.departure_yaw_s
             );
             let problem = LegProblem {
-                from: hover::Departure {
+                from: Configuration {
                     heading_rad: heading,
-                    yaw_s: leg.departure_yaw_s,
-                }
-                .config(&point),
+                    ..point
+                },
                 to: plan.nodes[leg.to].config,
                 limits: &mission.limits,
                 wind: &wind,

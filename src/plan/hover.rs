@@ -21,7 +21,7 @@
 use super::geometric::{self, GeometricError};
 use super::LegProblem;
 use crate::control::rclf::wrap_angle;
-use crate::ir::{Configuration, Mission, VehicleKind};
+use crate::ir::{normalise_heading, Configuration, Mission, VehicleKind};
 
 /// Spacing of the candidate departure headings, degrees.
 pub const CANDIDATE_STEP_DEG: f64 = 30.0;
@@ -89,7 +89,7 @@ pub fn candidates(problem: &LegProblem, yaw_rate_radps: f64) -> Vec<Departure> {
         .map(|chi| {
             let turn = wrap_angle(chi - chi0);
             Departure {
-                heading_rad: (chi0 + turn).rem_euclid(std::f64::consts::TAU),
+                heading_rad: normalise_heading(chi0 + turn),
                 yaw_s: turn.abs() / yaw_rate_radps,
             }
         })
@@ -105,14 +105,30 @@ pub fn departure(
     may_yaw: bool,
     yaw_rate_radps: f64,
 ) -> Result<(Departure, f64), GeometricError> {
-    let own = geometric::leg_time(problem);
-    let error = match own {
-        Ok(t) => return Ok((Departure::as_written(&problem.from), t)),
-        Err(e) => e,
-    };
+    match geometric::leg_time(problem) {
+        Ok(t) => Ok((Departure::as_written(&problem.from), t)),
+        Err(e) if may_yaw && heading_may_help(&e) => yawed(problem, yaw_rate_radps).ok_or(e),
+        Err(e) => Err(e),
+    }
+}
+
+/// Whether another departure heading could free a leg that failed with `e`: not when the
+/// limits, the configurations' speeds or the wind's strength are the cause.
+pub fn heading_may_help(e: &GeometricError) -> bool {
+    !matches!(
+        e,
+        GeometricError::UnsupportedLimits { .. }
+            | GeometricError::ConfigurationOutOfLimits { .. }
+            | GeometricError::WindTooStrong { .. }
+    )
+}
+
+/// The fastest yawed departure (the candidates after the point's own heading) and its leg time
+/// (yaw excluded), for a leg the point's own heading cannot fly; `None` when none flies.
+pub fn yawed(problem: &LegProblem, yaw_rate_radps: f64) -> Option<(Departure, f64)> {
     // A zero turn-rate limit (allowed: it only has to contain 0) cannot yaw.
-    if !may_yaw || yaw_rate_radps.is_nan() || yaw_rate_radps <= 0.0 {
-        return Err(error);
+    if yaw_rate_radps.is_nan() || yaw_rate_radps <= 0.0 {
+        return None;
     }
     let mut best: Option<(Departure, f64)> = None;
     for d in candidates(problem, yaw_rate_radps).into_iter().skip(1) {
@@ -134,7 +150,7 @@ pub fn departure(
             best = Some((d, t));
         }
     }
-    best.ok_or(error)
+    best
 }
 
 #[cfg(test)]

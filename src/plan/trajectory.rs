@@ -43,7 +43,7 @@ impl Sample {
         Configuration {
             position_m: self.position_m,
             path_angle_rad: self.path_angle_rad,
-            heading_rad: self.heading_rad.rem_euclid(std::f64::consts::TAU),
+            heading_rad: crate::ir::normalise_heading(self.heading_rad),
             speed_mps: self.speed_mps,
         }
     }

@@ -9,9 +9,8 @@
 //! tens of seconds in the test profile.
 
 use crate::examples::example_files;
-use missionc::ir::{Mission, Task};
+use missionc::ir::{Configuration, Mission, Task};
 use missionc::plan::compile::{NodeRole, Plan};
-use missionc::plan::hover::Departure;
 use missionc::plan::trajectory::{verify, Tolerance};
 use missionc::plan::{LegProblem, Trajectory};
 use missionc::sim::flight::fly;
@@ -146,11 +145,10 @@ fn check_samples(mission: &Mission, plan: &Plan) -> Result<(), String> {
             let point = plan.nodes[leg.from].config;
             let heading = leg.trajectory.samples[0].heading_rad;
             let problem = LegProblem {
-                from: Departure {
+                from: Configuration {
                     heading_rad: heading,
-                    yaw_s: leg.departure_yaw_s,
-                }
-                .config(&point),
+                    ..point
+                },
                 to: plan.nodes[leg.to].config,
                 limits: &mission.limits,
                 wind: &wind,

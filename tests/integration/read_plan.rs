@@ -207,3 +207,20 @@ fn tours_that_leave_out_or_repeat_a_point() {
         "{e:?}"
     );
 }
+
+#[test]
+fn a_yaw_on_the_spot_is_refused_for_a_vehicle_that_cannot_hover() {
+    let source = include_str!("../../missions/example-3-1.mission");
+    let (mission, plan) = planned(source);
+    let mut value: Value = serde_json::from_str(&plan_json(&plan).expect("emits")).expect("JSON");
+    // As written, the point-mass plan has no yaw, and reads back.
+    assert_eq!(value["tours"][0]["legs"][0]["departure_yaw_s"], json!(0.0));
+    assert!(read_plan(&value.to_string(), &mission).is_ok());
+    value["tours"][0]["legs"][0]["departure_yaw_s"] = json!(2.0);
+    match read(&value, &mission) {
+        EmitError::InvalidPlan { path, .. } => {
+            assert_eq!(path, "tours[0].legs[0].departure_yaw_s")
+        }
+        other => panic!("expected invalid_plan, got {other:?}"),
+    }
+}

@@ -489,8 +489,8 @@ impl Nlp<'_> {
                 }
                 None => {
                     // Stalled: nothing moved, and the next QP would be this one again (same
-                    // z, multipliers, penalty and proximal weight, which are at their caps),
-                    // so would every later iteration: give up now rather than at
+                    // z and multipliers, the penalty unchanged, the proximal weight at its
+                    // cap), so would every later iteration: give up now rather than at
                     // `max_iterations`.
                     if rho >= RHO_MAX
                         && mu <= mu_before

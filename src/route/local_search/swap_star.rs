@@ -139,7 +139,7 @@ impl LocalSearch<'_> {
 
     /// Index of u's insertions into tour r.
     fn slot(&self, r: usize, u: usize) -> usize {
-        r * self.removal.len() + u
+        r * (self.instance.clients() + 1) + u
     }
 
     /// Cheapest insertion of u into v's tour once v is removed: one of u's three best

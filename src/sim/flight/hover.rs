@@ -1,6 +1,6 @@
-//! A hovering vehicle's yaw on the spot before a leg (`plan::hover`): it holds the point while
-//! its yaw turns at a constant rate from the point's heading to the leg's departure heading,
-//! then the leg's virtual vehicle starts there with the departure heading.
+//! A hovering vehicle on a point: its inspection hover (dwell), and its yaw on the spot before a
+//! leg (`plan::hover`), when it holds the point while its yaw turns at a constant rate from the
+//! point's heading to the leg's departure heading.
 
 use super::vehicle::{Command, Vehicle};
 use super::{measured_state, Context, FlightError, Instant};
@@ -8,9 +8,10 @@ use crate::control::rclf::{wrap_angle, Reference};
 use nalgebra::{SVector, Vector3};
 
 /// Holds `position_m` from `*t` for `duration_s` while the yaw turns the short way from
-/// `from_rad` to `to_rad`; `*t` is advanced to the end. Counts as dwell in the record (no
-/// tracking error: the vehicle is not on a trajectory).
-pub(super) fn yaw_on_the_spot(
+/// `from_rad` to `to_rad` (equal: a hover at one heading); `*t` is advanced to the end. Counts
+/// as dwell in the record (no tracking error: the vehicle is not on a trajectory). Returns the
+/// farthest the vehicle strayed from `position_m`, m.
+pub(super) fn hold(
     ctx: &mut Context,
     v: &mut Vehicle,
     tour: usize,
@@ -18,13 +19,15 @@ pub(super) fn yaw_on_the_spot(
     position_m: Vector3<f64>,
     (from_rad, to_rad): (f64, f64),
     duration_s: f64,
-) -> Result<(), FlightError> {
+) -> Result<f64, FlightError> {
     let dt = v.control_period_s();
+    let mut farthest = 0.0f64;
     let start = *t;
     let until = start + duration_s;
     let turn = wrap_angle(to_rad - from_rad);
     while *t < until - 1e-9 {
         let measured = ctx.measure(v, *t);
+        farthest = farthest.max((measured.position_m - position_m).norm());
         let progress = ((*t - start) / duration_s).clamp(0.0, 1.0);
         let yaw_rad = from_rad + turn * progress;
         let mut state = measured_state(&measured);
@@ -56,5 +59,5 @@ pub(super) fn yaw_on_the_spot(
         );
         *t += dt;
     }
-    Ok(())
+    Ok(farthest)
 }

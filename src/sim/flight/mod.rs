@@ -17,7 +17,8 @@
 //!   air mass at the point's speed.
 //! - A leg the plan starts with a yaw on the spot (`plan::hover`) is flown so when the vehicle
 //!   is on its start point: it holds the point while it yaws ([`hover`]). After a point it
-//!   did not reach, the yaw is skipped and the leg flown from where the vehicle is.
+//!   did not reach (before its dwell), the yaw is skipped and the leg flown from where the
+//!   vehicle is.
 
 mod hover;
 pub mod reference;
@@ -489,7 +490,7 @@ fn fly_tour(
     let mut t = start_s;
     let mut count = TourCount::default();
     let mut points = Vec::new();
-    let hovers = matches!(mission.vehicle.kind, VehicleKind::Quadrotor(_));
+    let hovers = crate::plan::hover::hovers(mission);
     let mut j = 0;
     // Whether the vehicle is on the leg's start point (the base at first).
     let mut on_point = true;
@@ -500,10 +501,9 @@ fn fly_tour(
         let last = j + 1 == tour.legs.len();
         if hovers && on_point && leg.departure_yaw_s > 0.0 {
             let point = plan.nodes[leg.from].config;
-            let Some(first) = leg.trajectory.samples.first() else {
-                break;
-            };
-            hover::yaw_on_the_spot(
+            // Every leg has at least two samples (the planners; `emit::read_plan` checks it).
+            let first = leg.trajectory.samples[0];
+            hover::hold(
                 ctx,
                 &mut v,
                 k,
@@ -648,26 +648,22 @@ fn fly_tour(
             };
             v.reset_virtual(&measured.config);
             let mut farthest = 0.0f64;
-            while t < until - 1e-9 {
+            if hovers {
+                let heading = (target.heading_rad, target.heading_rad);
+                farthest = hover::hold(
+                    ctx,
+                    &mut v,
+                    k,
+                    &mut t,
+                    target.position_m,
+                    heading,
+                    target_node.dwell_s,
+                )?;
+            }
+            while !hovers && t < until - 1e-9 {
                 let measured = ctx.measure(&v, t);
                 farthest = farthest.max((measured.position_m - target.position_m).norm());
-                let (command, r) = if hovers {
-                    let mut state = measured_state(&measured);
-                    state.fixed_rows_mut::<3>(0).copy_from(&target.position_m);
-                    let hold = crate::control::rclf::Reference {
-                        state,
-                        rates: nalgebra::SVector::zeros(),
-                        ground_velocity_mps: Vector3::zeros(),
-                    };
-                    let command = Command::Hold {
-                        position_m: target.position_m,
-                        yaw_rad: target.heading_rad,
-                    };
-                    (command, hold)
-                } else {
-                    let r = circle.at(t);
-                    (Command::Track(r), r)
-                };
+                let r = circle.at(t);
                 let control = v.last_control();
                 ctx.observe(Instant {
                     t,
@@ -678,7 +674,7 @@ fn fly_tour(
                     dwelling: true,
                 })?;
                 let known = ctx.forecast.forecast(t, &measured.position_m);
-                v.step(t, dt, &command, known, ctx.truth);
+                v.step(t, dt, &Command::Track(r), known, ctx.truth);
                 t += dt;
             }
             let measured = ctx.measure(&v, t);

@@ -168,7 +168,7 @@ impl Vehicle {
             config: Configuration {
                 position_m,
                 path_angle_rad: gamma,
-                heading_rad: chi.rem_euclid(std::f64::consts::TAU),
+                heading_rad: crate::ir::normalise_heading(chi),
                 speed_mps: v,
             },
         }
