@@ -47,6 +47,35 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// The problem `leg` of this plan solves: from its start point with the heading of its
+    /// first sample (the point's own, or the one a hovering vehicle yawed to, `plan::hover`)
+    /// to its end point, in the mission's limits and obstacles and the forecast `wind` from
+    /// the leg's start. What `plan::trajectory::verify` checks a leg against.
+    pub fn leg_problem<'a>(
+        &self,
+        mission: &'a Mission,
+        wind: &'a WindField,
+        leg: &Leg,
+    ) -> LegProblem<'a> {
+        let point = self.nodes[leg.from].config;
+        let heading_rad = leg
+            .trajectory
+            .samples
+            .first()
+            .map_or(point.heading_rad, |s| s.heading_rad);
+        LegProblem {
+            from: Configuration {
+                heading_rad,
+                ..point
+            },
+            to: self.nodes[leg.to].config,
+            limits: &mission.limits,
+            wind,
+            start_s: leg.start_s,
+            obstacles: &mission.obstacles,
+        }
+    }
+
     pub fn total_flight_time_s(&self) -> f64 {
         // A fold from +0 (`sum` starts at -0.0, which a track mission's plan would print).
         self.tours.iter().fold(0.0, |s, t| s + t.flight_time_s)
@@ -577,17 +606,7 @@ pub(crate) mod tests {
                 mission.name,
                 leg.departure_yaw_s
             );
-            let problem = LegProblem {
-                from: Configuration {
-                    heading_rad: heading,
-                    ..point
-                },
-                to: plan.nodes[leg.to].config,
-                limits: &mission.limits,
-                wind: &wind,
-                start_s: leg.start_s,
-                obstacles: &mission.obstacles,
-            };
+            let problem = plan.leg_problem(mission, &wind, leg);
             verify(&leg.trajectory, &problem, &Tolerance::default()).unwrap_or_else(|v| {
                 panic!("{}: leg {} -> {}: {v}", mission.name, leg.from, leg.to)
             });

@@ -9,10 +9,12 @@
 //! tens of seconds in the test profile.
 
 use crate::examples::example_files;
-use missionc::ir::{Configuration, Mission, Task};
+use missionc::control::rclf::wrap_angle;
+use missionc::ir::{Mission, Task};
 use missionc::plan::compile::{NodeRole, Plan};
+use missionc::plan::hover::yaw_rate_radps;
 use missionc::plan::trajectory::{verify, Tolerance};
-use missionc::plan::{LegProblem, Trajectory};
+use missionc::plan::Trajectory;
 use missionc::sim::flight::fly;
 use missionc::wind::WindField;
 
@@ -143,22 +145,14 @@ fn check_samples(mission: &Mission, plan: &Plan) -> Result<(), String> {
     for tour in &plan.tours {
         for leg in &tour.legs {
             let point = plan.nodes[leg.from].config;
-            let heading = leg.trajectory.samples[0].heading_rad;
-            let problem = LegProblem {
-                from: Configuration {
-                    heading_rad: heading,
-                    ..point
-                },
-                to: plan.nodes[leg.to].config,
-                limits: &mission.limits,
-                wind: &wind,
-                start_s: leg.start_s,
-                obstacles: &mission.obstacles,
-            };
-            if leg.departure_yaw_s == 0.0 && problem.from != point {
+            let problem = plan.leg_problem(mission, &wind, leg);
+            // The departure heading is the point's, or the one yawed to on the spot at the yaw
+            // rate in `departure_yaw_s` (rounding of one product).
+            let turn = wrap_angle(problem.from.heading_rad - point.heading_rad).abs();
+            if (turn - leg.departure_yaw_s * yaw_rate_radps(mission)).abs() > 1e-9 {
                 return Err(format!(
-                    "leg {} -> {} leaves off its point",
-                    leg.from, leg.to
+                    "leg {} -> {} turns {turn} rad in a yaw of {} s",
+                    leg.from, leg.to, leg.departure_yaw_s
                 ));
             }
             verify(&leg.trajectory, &problem, &Tolerance::default())
