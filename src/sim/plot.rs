@@ -98,7 +98,6 @@ const FONT: &str = "sans-serif";
 const REFERENCE: RGBColor = RGBColor(30, 30, 30);
 const REFERENCE_OPACITY: f64 = 0.6;
 
-/// The flown path's colour of tour `k` (Tableau 10, cycled).
 /// A legend's line sample: a bar 16 px long and `2 half_height_px` thick.
 fn swatch<C: plotters::style::Color>(
     colour: C,
@@ -112,6 +111,58 @@ fn swatch<C: plotters::style::Color>(
     }
 }
 
+/// The reference's runs (one thin line per run, labelled once) and the flown runs (one colour
+/// and label per tour), each point projected by `at` onto the chart: what the 3D, x-y and x-z
+/// views share. Dwell is not on the reference; non-finite samples break the lines.
+fn draw_paths<CT>(
+    chart: &mut plotters::chart::ChartContext<'_, plotters::backend::SVGBackend<'_>, CT>,
+    s: &[super::report::RecordSample],
+    at: impl Fn(&Vector3<f64>) -> CT::From,
+) -> Drawn
+where
+    CT: plotters::coord::CoordTranslate,
+    CT::From: Clone + 'static,
+{
+    use plotters::style::Color;
+    let reference = REFERENCE.mix(REFERENCE_OPACITY);
+    let reference_runs = runs(
+        s.len(),
+        |i| !s[i].dwelling && finite(s[i].reference_m.as_slice()),
+        |i| s[i].tour,
+    );
+    for (k, r) in reference_runs.into_iter().enumerate() {
+        let line = s[r].iter().map(|x| at(&x.reference_m));
+        let anno = chart.draw_series(plotters::series::LineSeries::new(
+            line,
+            reference.stroke_width(1),
+        ))?;
+        if k == 0 {
+            anno.label("reference").legend(swatch(reference, 1));
+        }
+    }
+    let mut labelled = Vec::new();
+    for r in runs(
+        s.len(),
+        |i| finite(s[i].position_m.as_slice()),
+        |i| s[i].tour,
+    ) {
+        let tour = s[r.start].tour;
+        let colour = tour_colour(tour);
+        let line = s[r].iter().map(|x| at(&x.position_m));
+        let anno = chart.draw_series(plotters::series::LineSeries::new(
+            line,
+            colour.stroke_width(2),
+        ))?;
+        if !labelled.contains(&tour) {
+            labelled.push(tour);
+            anno.label(format!("flown, tour {}", tour + 1))
+                .legend(swatch(colour, 2));
+        }
+    }
+    Ok(())
+}
+
+/// The flown path's colour of tour `k` (Tableau 10, cycled).
 fn tour_colour(k: usize) -> RGBColor {
     const TABLEAU: [RGBColor; 10] = [
         RGBColor(31, 119, 180),

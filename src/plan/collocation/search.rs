@@ -151,24 +151,13 @@ impl Leg<'_> {
         let mut spent = 0;
         let solved_guess = windings.iter().any(|&(_, k)| self.guess_solves(hyp, k));
         if !solved_guess && n >= MIN_COARSE_INTERVALS.max(2 * (hyp + 1)) {
-            let mut coarse = Vec::with_capacity(windings.len());
-            if let Some(&(_, k)) = windings.first() {
-                coarse.push((k, self.coarse(hyp, n, k)));
-            }
-            let bound = coarse
-                .first()
-                .and_then(|(_, (_, c))| c.as_ref().ok())
-                .map_or(f64::INFINITY, |(t, _)| t * (1.0 + SCREEN_MARGIN));
-            let rest: Vec<i32> = windings
-                .iter()
-                .skip(1)
-                .filter(|(turn_bound_s, _)| *turn_bound_s < bound)
-                .map(|(_, k)| *k)
-                .collect();
-            coarse.extend(
-                rest.par_iter()
-                    .map(|&k| (k, self.coarse(hyp, n, k)))
-                    .collect::<Vec<_>>(),
+            let coarse = shortest_first(
+                windings,
+                |k| self.coarse(hyp, n, k),
+                |(_, c)| {
+                    c.as_ref()
+                        .map_or(f64::INFINITY, |(t, _)| t * (1.0 + SCREEN_MARGIN))
+                },
             );
             let best = coarse
                 .iter()
@@ -212,28 +201,38 @@ impl Leg<'_> {
         }
         // Without continuation: the shortest turn first, the others its duration does not
         // rule out in parallel.
-        let Some(&(_, first)) = windings.first() else {
-            return (out, spent);
-        };
-        let (it, r) = self.fine(hyp, first, self.guess, 1.0);
-        let bound = r.as_ref().map_or(f64::INFINITY, |s| s.duration_s);
-        out.push((first, it, r));
-        let rest: Vec<i32> = windings
-            .iter()
-            .skip(1)
-            .filter(|(turn_bound_s, _)| *turn_bound_s < bound)
-            .map(|(_, k)| *k)
-            .collect();
-        out.extend(
-            rest.par_iter()
-                .map(|&k| {
-                    let (it, r) = self.fine(hyp, k, self.guess, 1.0);
-                    (k, it, r)
-                })
-                .collect::<Vec<_>>(),
+        let fine = shortest_first(
+            windings,
+            |k| self.fine(hyp, k, self.guess, 1.0),
+            |(_, r)| r.as_ref().map_or(f64::INFINITY, |s| s.duration_s),
         );
+        out.extend(fine.into_iter().map(|(k, (it, r))| (k, it, r)));
         (out, spent)
     }
+}
+
+/// Solves the shortest turn of `windings` (`(turn bound s, k)`, shortest first) first, then in
+/// parallel every other winding whose turn bound is below the first one's `bound` (a winding
+/// that must turn longer than that cannot win); results in that order.
+fn shortest_first<R: Send>(
+    windings: &[(f64, i32)],
+    solve: impl Fn(i32) -> R + Sync,
+    bound: impl Fn(&R) -> f64,
+) -> Vec<(i32, R)> {
+    let Some(&(_, first)) = windings.first() else {
+        return Vec::new();
+    };
+    let r = solve(first);
+    let limit = bound(&r);
+    let rest: Vec<i32> = windings
+        .iter()
+        .skip(1)
+        .filter(|(turn_bound_s, _)| *turn_bound_s < limit)
+        .map(|(_, k)| *k)
+        .collect();
+    let mut out = vec![(first, r)];
+    out.extend(rest.par_iter().map(|&k| (k, solve(k))).collect::<Vec<_>>());
+    out
 }
 
 /// The diagnostic of a failed SQP run, with its iterations.

@@ -2,9 +2,7 @@
 //! as wireframes.
 
 use super::views::{circle, content, extent};
-use super::{
-    finite, runs, swatch, tour_colour, Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY,
-};
+use super::{draw_paths, finite, Drawn, Extent, Scene, FONT};
 use crate::ir::Shape;
 use nalgebra::Vector3;
 use plotters::prelude::*;
@@ -60,41 +58,7 @@ pub(super) fn three_d(scene: &Scene, svg: &mut String) -> Drawn {
         }
     }
     let s = &scene.flight.record.samples;
-    let reference = REFERENCE.mix(REFERENCE_OPACITY);
-    for (k, r) in runs(
-        s.len(),
-        |i| !s[i].dwelling && finite(s[i].reference_m.as_slice()),
-        |i| s[i].tour,
-    )
-    .iter()
-    .enumerate()
-    {
-        let anno = chart.draw_series(LineSeries::new(
-            s[r.clone()].iter().map(|x| up(&x.reference_m)),
-            reference.stroke_width(1),
-        ))?;
-        if k == 0 {
-            anno.label("reference").legend(swatch(reference, 1));
-        }
-    }
-    let mut labelled = Vec::new();
-    for r in runs(
-        s.len(),
-        |i| finite(s[i].position_m.as_slice()),
-        |i| s[i].tour,
-    ) {
-        let tour = s[r.start].tour;
-        let colour = tour_colour(tour);
-        let anno = chart.draw_series(LineSeries::new(
-            s[r].iter().map(|x| up(&x.position_m)),
-            colour.stroke_width(2),
-        ))?;
-        if !labelled.contains(&tour) {
-            labelled.push(tour);
-            anno.label(format!("flown, tour {}", tour + 1))
-                .legend(swatch(colour, 2));
-        }
-    }
+    draw_paths(&mut chart, s, up)?;
     for n in scene
         .plan
         .nodes

@@ -3,8 +3,8 @@
 //! the side. The helpers on the scene's extent are shared with `three_d`.
 
 use super::{
-    finite, flown_at, quiet_corner, runs, swatch, tour_colour, update_colour, update_kinds,
-    update_name, Drawn, Extent, Scene, FONT, REFERENCE, REFERENCE_OPACITY,
+    draw_paths, finite, flown_at, quiet_corner, update_colour, update_kinds, update_name, Drawn,
+    Extent, Scene, FONT,
 };
 use crate::ir::Shape;
 use crate::plan::compile::NodeRole;
@@ -167,39 +167,7 @@ fn planar(scene: &Scene, view: &View, svg: &mut String) -> Drawn {
             )])?;
     }
     let s = &scene.flight.record.samples;
-    let reference = REFERENCE.mix(REFERENCE_OPACITY);
-    for (k, r) in runs(
-        s.len(),
-        |i| !s[i].dwelling && finite(s[i].reference_m.as_slice()),
-        |i| s[i].tour,
-    )
-    .iter()
-    .enumerate()
-    {
-        let line = s[r.clone()]
-            .iter()
-            .map(|x| (x.reference_m[a], x.reference_m[b]));
-        let anno = chart.draw_series(LineSeries::new(line, reference.stroke_width(1)))?;
-        if k == 0 {
-            anno.label("reference").legend(swatch(reference, 1));
-        }
-    }
-    let mut labelled = Vec::new();
-    for r in runs(
-        s.len(),
-        |i| finite(s[i].position_m.as_slice()),
-        |i| s[i].tour,
-    ) {
-        let tour = s[r.start].tour;
-        let colour = tour_colour(tour);
-        let line = s[r].iter().map(|x| (x.position_m[a], x.position_m[b]));
-        let anno = chart.draw_series(LineSeries::new(line, colour.stroke_width(2)))?;
-        if !labelled.contains(&tour) {
-            labelled.push(tour);
-            anno.label(format!("flown, tour {}", tour + 1))
-                .legend(swatch(colour, 2));
-        }
-    }
+    draw_paths(&mut chart, s, |p| (p[a], p[b]))?;
     let updates = &scene.flight.record.updates;
     for kind in update_kinds(updates) {
         let colour = update_colour(kind);
