@@ -60,28 +60,17 @@ pub struct Spiral {
 impl Spiral {
     /// The initial spiral S_i from `q0`, turning at `turn_rate_radps`, ramping toward `ramp`.
     pub fn initial(env: &Envelope, q0: &State2, turn_rate_radps: f64, ramp: Ramp) -> Self {
-        Self::build(env, q0, q0[2].sin_cos(), turn_rate_radps, ramp, 1.0)
+        Self::with_anchor_sc(env, q0, q0[2].sin_cos(), turn_rate_radps, ramp, 1.0)
     }
 
     /// The final spiral S_f into `qf`: flown forward it starts at the bound and ramps to V_f.
     pub fn terminal(env: &Envelope, qf: &State2, turn_rate_radps: f64, ramp: Ramp) -> Self {
-        Self::build(env, qf, qf[2].sin_cos(), turn_rate_radps, ramp, -1.0)
+        Self::with_anchor_sc(env, qf, qf[2].sin_cos(), turn_rate_radps, ramp, -1.0)
     }
 
     /// [`Self::initial`] (`sense` +1) or [`Self::terminal`] (-1) given the (sin, cos) of the
     /// anchor's heading: the search builds several spirals at one anchor.
     pub fn with_anchor_sc(
-        env: &Envelope,
-        anchor: &State2,
-        anchor_sc: (f64, f64),
-        w: f64,
-        ramp: Ramp,
-        sense: f64,
-    ) -> Self {
-        Self::build(env, anchor, anchor_sc, w, ramp, sense)
-    }
-
-    fn build(
         env: &Envelope,
         anchor: &State2,
         anchor_sc: (f64, f64),
