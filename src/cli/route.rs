@@ -39,6 +39,7 @@ pub fn route(
     let options = route::Options {
         time_limit: Some(limit),
         max_iterations: iterations,
+        max_stall: None,
         seed,
     };
     let started = std::time::Instant::now();

@@ -503,23 +503,15 @@ pub const MAX_REFINEMENTS: u32 = 2;
 /// The optimal leg: collocation on the mission's `intervals`, warm-started from `guess`; when
 /// the RK4 re-integration misses its tolerance (the grid is too coarse for a long leg: the
 /// trapezoidal error grows as h^2), the grid is doubled, warm-started from the coarser
-/// solution, at most [`MAX_REFINEMENTS`] times. Any other failure, or a miss on the finest
-/// grid, is the leg's error.
+/// solution, at most [`MAX_REFINEMENTS`] times (`collocation::solve_refined`). Any other
+/// failure, or a miss on the finest grid, is the leg's error.
 fn optimal_leg(
     problem: &LegProblem,
     mission: &Mission,
     guess: Option<&Trajectory>,
 ) -> Result<Trajectory, CollocationError> {
-    let mut options = collocation::Options::from_planner(&mission.planner);
-    let mut result = collocation::solve(problem, &options, guess);
-    for _ in 0..MAX_REFINEMENTS {
-        let Err(CollocationError::Reintegration { .. }) = &result else {
-            break;
-        };
-        options.intervals *= 2;
-        result = collocation::solve(problem, &options, guess);
-    }
-    result.map(|s| s.trajectory)
+    let options = collocation::Options::from_planner(&mission.planner);
+    collocation::solve_refined(problem, &options, guess, MAX_REFINEMENTS).map(|s| s.trajectory)
 }
 
 /// The controller gains (module doc).

@@ -31,8 +31,16 @@ use crate::wind::WindField;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
-/// Genetic iterations of the routing search (deterministic for a seed).
+/// Genetic iterations of each routing search, at most (deterministic for a seed).
 pub const ROUTING_ITERATIONS: u64 = 5_000;
+
+/// A routing search stops after this many iterations without a better solution (on the
+/// 50-point generated mission the last improvement comes at iteration 700-2200 depending on
+/// the seed, and is within 0.2 % of what it improves on).
+pub const ROUTING_STALL: u64 = 1_500;
+
+/// The second search's seed is the mission's seed with these bits flipped.
+const SECOND_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// Routing rounds of the refinement loop.
 pub const MAX_ROUNDS: usize = 3;
@@ -133,14 +141,28 @@ fn route_points(
     if let Some(limit) = endurance {
         instance = instance.with_max_duration(limit)?;
     }
-    let options = route::Options {
-        time_limit: Some(std::time::Duration::from_secs_f64(
-            mission.planner.routing_time_s.max(0.1),
-        )),
-        max_iterations: Some(ROUTING_ITERATIONS),
-        seed: mission.planner.seed,
+    // Two searches from different seeds on the two cores the plan has (nothing else runs
+    // while it routes), the cheaper kept (the first on a tie): each is deterministic, so the
+    // choice is too.
+    let search = |seed| {
+        let options = route::Options {
+            time_limit: Some(std::time::Duration::from_secs_f64(
+                mission.planner.routing_time_s.max(0.1),
+            )),
+            max_iterations: Some(ROUTING_ITERATIONS),
+            max_stall: Some(ROUTING_STALL),
+            seed,
+        };
+        route::solve(&instance, &options)
     };
-    let solution = route::solve(&instance, &options)?;
+    let seed = mission.planner.seed;
+    let (first, second) = rayon::join(|| search(seed), || search(seed ^ SECOND_SEED));
+    let (first, second) = (first?, second?);
+    let solution = if second.cost < first.cost {
+        second
+    } else {
+        first
+    };
     for r in &solution.routes {
         let path: Vec<usize> = std::iter::once(0)
             .chain(r.iter().copied())

@@ -72,10 +72,13 @@ pub fn run(instance: &Instance, options: &Options) -> Result<Solution, RouteErro
         search.best = Some(Individual::new(instance, &penalties, singles));
     }
     let max_iterations = options.max_iterations.unwrap_or(u64::MAX);
+    let max_stall = options.max_stall.unwrap_or(u64::MAX);
     let mut iterations = 0u64;
     let mut since_improvement = 0u64;
+    // Unlike `since_improvement`, not reset by a restart.
+    let mut stall = 0u64;
     search.initialise();
-    while iterations < max_iterations && !search.out_of_time() {
+    while iterations < max_iterations && stall < max_stall && !search.out_of_time() {
         iterations += 1;
         let first = search
             .population
@@ -90,8 +93,10 @@ pub fn run(instance: &Instance, options: &Options) -> Result<Solution, RouteErro
         let child = order_crossover(&first, &second, &mut search.rng);
         if search.educate(child) {
             since_improvement = 0;
+            stall = 0;
         } else {
             since_improvement += 1;
+            stall += 1;
         }
         if iterations % PENALTY_PERIOD as u64 == 0 {
             search.adapt_penalties();

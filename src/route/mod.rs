@@ -24,13 +24,16 @@ pub use solution::{verify, Solution, Violation};
 
 use std::time::Duration;
 
-/// When the search stops and how it draws: stops at the first of `time_limit` (wall clock) and
-/// `max_iterations` (genetic iterations after the initial population; deterministic for a
-/// given seed). With neither, `DEFAULT_ITERATIONS`.
+/// When the search stops and how it draws: stops at the first of `time_limit` (wall clock),
+/// `max_iterations` (genetic iterations after the initial population) and `max_stall`
+/// (consecutive iterations without a better feasible solution, HGS-CVRP's `nbIter` stopping
+/// rule); the last two are deterministic for a given seed. With neither a time limit nor an
+/// iteration cap, `DEFAULT_ITERATIONS`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
     pub time_limit: Option<Duration>,
     pub max_iterations: Option<u64>,
+    pub max_stall: Option<u64>,
     pub seed: u64,
 }
 
@@ -41,6 +44,7 @@ impl Default for Options {
         Options {
             time_limit: None,
             max_iterations: Some(DEFAULT_ITERATIONS),
+            max_stall: None,
             seed: 1,
         }
     }

@@ -27,6 +27,7 @@ fn iterations(n: u64, seed: u64) -> Options {
     Options {
         time_limit: None,
         max_iterations: Some(n),
+        max_stall: None,
         seed,
     }
 }

@@ -18,6 +18,7 @@ mod dynamics;
 mod guess;
 mod obstacles;
 mod qp;
+mod refine;
 mod search;
 mod setup;
 mod sqp;
@@ -32,6 +33,9 @@ use nalgebra::Vector3;
 use setup::lower_bound_s;
 use sqp::{Nlp, Outcome};
 use std::f64::consts::TAU;
+use std::sync::Mutex;
+
+pub use refine::solve_refined;
 
 /// The collocation scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -174,20 +178,52 @@ pub enum CollocationError {
 /// Flies `problem` in minimum time. `initial_guess` (e.g. the geometric generator's
 /// trajectory) is the warm start; without it, the straight-line policy of [`guess`].
 /// Windings after the first are solved in parallel (rayon's global pool), on the coarse
-/// grid and then on the fine one ([`search`]).
+/// grid and then on the fine one ([`search`]). [`solve_refined`] also refines the grid when
+/// the re-integration misses.
 pub fn solve(
     problem: &LegProblem,
     options: &Options,
     initial_guess: Option<&Trajectory>,
 ) -> Result<Solution, CollocationError> {
-    validate(problem, options)?;
-    let model = if problem.is_planar() {
+    solve_collecting(problem, options, initial_guess, &Mutex::new(Vec::new()))
+}
+
+/// The model of `problem`'s legs: planar when both ends are level at one altitude.
+fn model_of(problem: &LegProblem) -> Model {
+    if problem.is_planar() {
         Model::Planar
     } else {
         Model::Spatial
-    };
+    }
+}
+
+/// The target heading's representative nearest the initial heading, rad.
+fn base_heading(problem: &LegProblem) -> f64 {
     let chi0 = problem.from.heading_rad;
-    let base = chi0 + crate::control::rclf::wrap_angle(problem.to.heading_rad - chi0);
+    chi0 + crate::control::rclf::wrap_angle(problem.to.heading_rad - chi0)
+}
+
+/// Switching times of the forecast after the leg's start, relative to it, s.
+fn breaks_of(problem: &LegProblem) -> Vec<f64> {
+    problem
+        .wind
+        .switching_times()
+        .map(|t| t - problem.start_s)
+        .filter(|t| *t > 0.0)
+        .collect()
+}
+
+/// [`solve`], keeping in `missed` every fine solution that missed the re-integration.
+fn solve_collecting(
+    problem: &LegProblem,
+    options: &Options,
+    initial_guess: Option<&Trajectory>,
+    missed: &Mutex<Vec<search::Missed>>,
+) -> Result<Solution, CollocationError> {
+    validate(problem, options)?;
+    let model = model_of(problem);
+    let chi0 = problem.from.heading_rad;
+    let base = base_heading(problem);
     let w = options.windings.min(16) as i32;
     // Each winding with the time its turn alone takes at the largest turn rate: tried from
     // the shortest, skipped once that bound exceeds the best duration found.
@@ -212,12 +248,7 @@ pub fn solve(
         .collect();
     windings.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.abs().cmp(&b.1.abs())));
     let lower = lower_bound_s(problem);
-    let breaks: Vec<f64> = problem
-        .wind
-        .switching_times()
-        .map(|t| t - problem.start_s)
-        .filter(|t| *t > 0.0)
-        .collect();
+    let breaks = breaks_of(problem);
     let mut total_iterations = 0;
     let mut last_error = None;
     for hyp in 0..=breaks.len() {
@@ -234,49 +265,59 @@ pub fn solve(
             base,
             breaks: &breaks,
             guess: initial_guess,
+            missed,
         };
         let (results, spent) = leg.hypothesis(hyp, &windings);
         total_iterations += spent;
-        let mut best: Option<Solution> = None;
-        let mut failed = Vec::new();
-        for (k, iterations, r) in results {
-            total_iterations += iterations;
-            if r.is_err() {
-                failed.push(k);
-            }
-            match r {
-                Ok(s) => {
-                    if best
-                        .as_ref()
-                        .is_none_or(|b| s.duration_s < b.duration_s - 1e-9)
-                    {
-                        best = Some(s);
-                    }
-                }
-                // The error reported: a re-integration miss if any winding had one (a finer
-                // grid may cure it: `plan::compile` doubles N on it), else the first in the
-                // order tried (the shortest turn first).
-                Err(e) => {
-                    let miss =
-                        |e: &CollocationError| matches!(e, CollocationError::Reintegration { .. });
-                    if last_error
-                        .as_ref()
-                        .is_none_or(|l: &CollocationError| miss(&e) && !miss(l))
-                    {
-                        last_error = Some(e);
-                    }
-                }
-            }
-        }
-        if let Some(mut s) = best {
+        if let Some(mut s) = pick(results, &mut total_iterations, &mut last_error) {
             s.total_iterations = total_iterations;
-            s.failed_windings = failed;
             return Ok(s);
         }
     }
     Err(last_error.unwrap_or(CollocationError::Infeasible {
         reason: "no wind hypothesis is compatible with the lower bound on the duration".into(),
     }))
+}
+
+/// The fastest solution of one hypothesis's `results`, with the windings that failed; adds
+/// their iterations to `iterations`. The error kept in `last_error`: a re-integration miss if
+/// any winding had one (a finer grid may cure it: [`solve_refined`]), else the first in the
+/// order tried (the shortest turn first).
+fn pick(
+    results: search::Results,
+    iterations: &mut usize,
+    last_error: &mut Option<CollocationError>,
+) -> Option<Solution> {
+    let mut best: Option<Solution> = None;
+    let mut failed = Vec::new();
+    for (k, it, r) in results {
+        *iterations += it;
+        match r {
+            Ok(s) => {
+                if best
+                    .as_ref()
+                    .is_none_or(|b| s.duration_s < b.duration_s - 1e-9)
+                {
+                    best = Some(s);
+                }
+            }
+            Err(e) => {
+                failed.push(k);
+                let miss =
+                    |e: &CollocationError| matches!(e, CollocationError::Reintegration { .. });
+                if last_error
+                    .as_ref()
+                    .is_none_or(|l: &CollocationError| miss(&e) && !miss(l))
+                {
+                    *last_error = Some(e);
+                }
+            }
+        }
+    }
+    best.map(|s| Solution {
+        failed_windings: failed,
+        ..s
+    })
 }
 
 fn settings(o: &Options) -> sqp::Settings {

@@ -99,11 +99,11 @@ fn settings() -> DefaultSettings<f64> {
         tol_gap_rel: 1e-9,
         tol_feas: 1e-9,
         max_iter: 60,
-        // Iterative refinement of each KKT solve to 1e-10 relative (clarabel's default 1e-13):
-        // a tenth of the QP tolerances above is enough, and the refinement steps were a third
-        // of the time of a plan (perf on `missionc plan missions/bridge-inspection.mission`).
-        iterative_refinement_reltol: 1e-10,
-        iterative_refinement_abstol: 1e-11,
+        // No iterative refinement of the KKT solves: on these quasi-definite systems, with
+        // clarabel's static regularisation 1e-8, the refined steps change the plans by < 1e-9
+        // relative (the bridge's total flight time moves by 8e-12 s) and the refinement was a
+        // quarter of the QP time (bridge plan, single thread: 6.5 s -> 4.9 s of clarabel).
+        iterative_refinement_enable: false,
         ..DefaultSettings::default()
     }
 }

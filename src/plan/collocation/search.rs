@@ -29,6 +29,7 @@ use super::{finish, settings, trajectory_of, CollocationError, Options, Solution
 use crate::plan::trajectory::{LegProblem, Trajectory};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
+use std::sync::Mutex;
 
 /// A coarse grid has the fine one's intervals divided by this.
 const COARSE_DIVISOR: usize = 4;
@@ -39,15 +40,15 @@ const SCREEN_MARGIN: f64 = 0.05;
 /// Convergence tolerances of the coarse programs (defects in m, rad, m/s; scaled KKT
 /// residual): their optimum is only a starting point and a screening duration, which these
 /// move by far less than `SCREEN_MARGIN`; the fine program is held to the caller's.
-const COARSE_TOL: f64 = 1e-6;
-const COARSE_TOL_KKT: f64 = 1e-3;
+const COARSE_TOL: f64 = 1e-4;
+const COARSE_TOL_KKT: f64 = 1e-2;
 /// A starting point within this infeasibility (m, rad, m/s) of the fine program is a solution
 /// of it: the fast generator's legs, sampled every 0.1 s and interpolated, miss the
 /// trapezoidal defects by 0.05 or more on the bridge legs.
 const SOLVED_GUESS_TOL: f64 = 1e-6;
 /// Initial proximal weight of a fine program started from its coarse optimum: its first
 /// steps are short corrections that need no damping (`rho = 1` from a rough guess).
-const WARM_RHO0: f64 = 1e-3;
+pub(super) const WARM_RHO0: f64 = 1e-3;
 
 /// One leg: what every winding and grid shares.
 pub(super) struct Leg<'a> {
@@ -59,7 +60,13 @@ pub(super) struct Leg<'a> {
     /// Switching times of the forecast after the leg's start, relative to it, s.
     pub breaks: &'a [f64],
     pub guess: Option<&'a Trajectory>,
+    /// Every fine solution that missed the re-integration tolerance: `(hypothesis, winding,
+    /// samples)`, the start of the next finer grid (`super::solve_refined`).
+    pub missed: &'a Mutex<Vec<Missed>>,
 }
+
+/// A fine solution that missed the re-integration tolerance: `(hypothesis, winding, samples)`.
+pub(super) type Missed = (usize, i32, Trajectory);
 
 /// A coarse optimum: its duration, s, and samples.
 type Coarse = (f64, Trajectory);
@@ -120,8 +127,9 @@ impl Leg<'_> {
         }
     }
 
-    /// Winding `k` on the fine grid from `start`, checked (re-integration, `verify`).
-    fn fine(
+    /// Winding `k` on the fine grid from `start`, checked (re-integration, `verify`); a
+    /// re-integration miss is also kept in `missed`.
+    pub(super) fn fine(
         &self,
         hyp: usize,
         k: i32,
@@ -134,10 +142,16 @@ impl Leg<'_> {
             ..settings(self.options)
         };
         match self.run(&nlp, chi_f, start, &s) {
-            Ok(out) => (
-                out.iterations,
-                finish(self.problem, &nlp, out, k, self.options),
-            ),
+            Ok(out) => {
+                let (iterations, z) = (out.iterations, out.z.clone());
+                let r = finish(self.problem, &nlp, out, k, self.options);
+                if let Err(CollocationError::Reintegration { .. }) = r {
+                    if let Ok(mut m) = self.missed.lock() {
+                        m.push((hyp, k, trajectory_of(&nlp, &z)));
+                    }
+                }
+                (iterations, r)
+            }
             Err(f) => failure(f, hyp, k),
         }
     }

@@ -1,0 +1,141 @@
+//! Grid refinement when the re-integration misses: the trapezoidal error grows as h^2, so a
+//! long leg may need a finer grid than the mission's `intervals`. The grid is doubled and
+//! every winding that missed is solved again from its own solution on the coarser grid,
+//! interpolated (Betts, *Practical Methods for Optimal Control*, 2nd ed., 4.7: a solution
+//! on one mesh starts the next), with the small proximal weight of a start near the
+//! optimum. Windings that failed otherwise on the coarser grid are not tried again. Only if
+//! none of these warm starts converges (no solution and no new miss) is the finer grid
+//! searched from the caller's starting point, as [`super::solve`] does.
+
+use super::search::{Leg, Missed, Results, WARM_RHO0};
+use super::{
+    base_heading, breaks_of, model_of, pick, solve_collecting, CollocationError, Options, Solution,
+};
+use crate::plan::trajectory::{LegProblem, Trajectory};
+use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// [`super::solve`], then up to `refinements` doublings of N while the re-integration misses
+/// (module doc). The error is the last grid's.
+pub fn solve_refined(
+    problem: &LegProblem,
+    options: &Options,
+    initial_guess: Option<&Trajectory>,
+    refinements: u32,
+) -> Result<Solution, CollocationError> {
+    let missed = Mutex::new(Vec::new());
+    let mut result = solve_collecting(problem, options, initial_guess, &missed);
+    let mut options = *options;
+    for _ in 0..refinements {
+        if !matches!(result, Err(CollocationError::Reintegration { .. })) {
+            break;
+        }
+        options.intervals *= 2;
+        let mut starts = take(&missed);
+        starts.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+        result = from_missed(problem, &options, initial_guess, &starts, &missed);
+        if !matches!(result, Ok(_) | Err(CollocationError::Reintegration { .. })) {
+            take(&missed);
+            result = solve_collecting(problem, &options, initial_guess, &missed);
+        }
+    }
+    result
+}
+
+/// The missed solutions collected so far, emptying the list (a poisoned lock, which only a
+/// panic could leave, reads as empty).
+fn take(missed: &Mutex<Vec<Missed>>) -> Vec<Missed> {
+    missed
+        .lock()
+        .map(|mut m| std::mem::take(&mut *m))
+        .unwrap_or_default()
+}
+
+/// Each of `starts` on the grid of `options`, from its own samples; the hypotheses in order,
+/// the first with a solution giving the fastest of its windings (as [`super::solve`]).
+fn from_missed(
+    problem: &LegProblem,
+    options: &Options,
+    guess: Option<&Trajectory>,
+    starts: &[Missed],
+    missed: &Mutex<Vec<Missed>>,
+) -> Result<Solution, CollocationError> {
+    let breaks = breaks_of(problem);
+    let leg = Leg {
+        problem,
+        options,
+        model: model_of(problem),
+        base: base_heading(problem),
+        breaks: &breaks,
+        guess,
+        missed,
+    };
+    let mut hypotheses: Vec<usize> = starts.iter().map(|s| s.0).collect();
+    hypotheses.dedup();
+    let mut iterations = 0;
+    let mut last_error = None;
+    for hyp in hypotheses {
+        let results: Results = starts
+            .par_iter()
+            .filter(|s| s.0 == hyp)
+            .map(|(h, k, samples)| {
+                let (it, r) = leg.fine(*h, *k, Some(samples), WARM_RHO0);
+                (*k, it, r)
+            })
+            .collect();
+        if let Some(mut s) = pick(results, &mut iterations, &mut last_error) {
+            s.total_iterations = iterations;
+            return Ok(s);
+        }
+    }
+    Err(last_error.unwrap_or_else(|| {
+        CollocationError::Invalid("internal: no missed solution to refine".into())
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{leg, s1};
+    use super::*;
+    use crate::wind::WindField;
+
+    /// S1 (16.4 s, climb-limited) on 10 intervals misses the 0.1 m re-integration tolerance
+    /// (the trapezoidal error, 0.02 m at N = 50 by the peer's figures, grows as h^2: ~0.5 m at
+    /// N = 10, ~0.13 m at 20, ~0.03 m at 40), so two doublings are needed.
+    #[test]
+    fn a_missed_grid_is_doubled_from_its_own_solution() {
+        let m = s1();
+        let wind = WindField::new(&m.wind);
+        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
+        let coarse = Options {
+            intervals: 10,
+            ..Options::default()
+        };
+        assert!(matches!(
+            super::super::solve(&problem, &coarse, None),
+            Err(CollocationError::Reintegration { .. })
+        ));
+        assert!(matches!(
+            solve_refined(&problem, &coarse, None, 1),
+            Err(CollocationError::Reintegration { .. })
+        ));
+        let refined = solve_refined(&problem, &coarse, None, 2).expect("refined twice");
+        assert_eq!(refined.trajectory.samples.len(), 41);
+        assert!(refined.reintegration_error_m <= coarse.reintegration_tol_m);
+        // The same program solved from the caller's start on 40 intervals: the same optimum
+        // (both converge to the defect tolerance 1e-8; 1e-6 relative leaves room for the
+        // different paths to it), reached in fewer iterations from the 20-interval solution.
+        let fine = Options {
+            intervals: 40,
+            ..Options::default()
+        };
+        let direct = super::super::solve(&problem, &fine, None).expect("direct");
+        assert!((refined.duration_s - direct.duration_s).abs() <= 1e-6 * direct.duration_s);
+        assert!(
+            refined.iterations < direct.iterations,
+            "warm {} vs cold {}",
+            refined.iterations,
+            direct.iterations
+        );
+    }
+}
