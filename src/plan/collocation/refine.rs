@@ -32,7 +32,7 @@ pub fn solve_refined(
         }
         options.intervals *= 2;
         let mut starts = take(&missed);
-        starts.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+        starts.sort_by_key(|s| (s.0, s.1));
         result = from_missed(problem, &options, initial_guess, &starts, &missed);
         if !matches!(result, Ok(_) | Err(CollocationError::Reintegration { .. })) {
             take(&missed);
