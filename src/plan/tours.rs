@@ -5,10 +5,12 @@
 //!    of the mission's start (`plan::matrix`). A pair it cannot connect is a forbidden arc,
 //!    priced above the endurance so that no feasible tour uses it.
 //! 2. The routing (`route::solve`): every point once, tours from and to the base, each tour's
-//!    travel plus dwell within the endurance, total time minimal. The search is bounded by an
-//!    iteration budget from the seed, not by the clock, so the same mission and seed give the
-//!    same tours on any machine; `planner { routing_time }` caps the wall clock as a safety
-//!    net ([`ROUTING_ITERATIONS`]).
+//!    travel plus dwell within the endurance, total time minimal. Two searches run in
+//!    parallel, from the mission's seed and from a second seed derived from it, and the
+//!    cheaper is kept. Each is bounded by iteration counts, not by the clock
+//!    ([`ROUTING_ITERATIONS`] at most, [`ROUTING_STALL`] without improvement), so the same
+//!    mission and seed give the same tours on any machine; `planner { routing_time }` caps the
+//!    wall clock as a safety net.
 //! 3. Timing: tour k starts when tour k-1 has landed plus the vehicle's turnaround (battery
 //!    swap); within a tour a leg starts when the previous one arrived plus its dwell. Each leg
 //!    is planned with the forecast wind of its start time.

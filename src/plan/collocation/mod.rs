@@ -78,15 +78,19 @@ impl Default for Options {
     /// are integrals of the interpolated controls, exact for trapezoidal; Hermite-Simpson's
     /// quadratic controls are saturated where they overshoot between samples, which moves
     /// the final heading and speed by up to ~0.01 (S2, N = 50): 0.02 (about 1 degree).
+    /// Convergence: defects to 1e-7 (m, rad, m/s; a tenth of the 1e-6 boundary tolerance of
+    /// `trajectory::verify`, the terminal state being one of them) and steps to 1e-6 scaled:
+    /// the linear tail of the SQP from 1e-7 to 1e-8 took a fifth of the bridge plan's
+    /// iterations and moved its total flight time by 1e-6 s.
     fn default() -> Self {
         Options {
             intervals: 50,
             defects: Defects::Trapezoidal,
             windings: 1,
             max_iterations: 100,
-            tol_defect: 1e-8,
+            tol_defect: 1e-7,
             tol_kkt: 1e-5,
-            tol_step: 1e-8,
+            tol_step: 1e-6,
             reintegration_tol_m: 0.1,
             reintegration_tol: 0.02,
         }

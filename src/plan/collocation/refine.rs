@@ -99,37 +99,32 @@ mod tests {
     use super::*;
     use crate::wind::WindField;
 
-    /// S1 (16.4 s, climb-limited) on 10 intervals misses the 0.1 m re-integration tolerance
-    /// (the trapezoidal error, 0.02 m at N = 50 by the peer's figures, grows as h^2: ~0.5 m at
-    /// N = 10, ~0.13 m at 20, ~0.03 m at 40), so two doublings are needed.
+    /// S1 (16.4 s, climb-limited) from the straight-line guess. Its trapezoidal re-integration
+    /// error (0.02 m at N = 50 by the peer's figures) grows as h^2: ~0.5 m at N = 10, ~0.13 m
+    /// at 20, ~0.03 m at 40. With a 0.2 m tolerance one doubling is needed, with 0.1 m two.
     #[test]
     fn a_missed_grid_is_doubled_from_its_own_solution() {
         let m = s1();
         let wind = WindField::new(&m.wind);
         let problem = leg(&m, &m.limits, &wind, &m.obstacles);
-        let coarse = Options {
-            intervals: 10,
+        let options = |intervals, reintegration_tol_m| Options {
+            intervals,
+            reintegration_tol_m,
             ..Options::default()
         };
+        let coarse = options(10, 0.2);
         assert!(matches!(
             super::super::solve(&problem, &coarse, None),
             Err(CollocationError::Reintegration { .. })
         ));
-        assert!(matches!(
-            solve_refined(&problem, &coarse, None, 1),
-            Err(CollocationError::Reintegration { .. })
-        ));
-        let refined = solve_refined(&problem, &coarse, None, 2).expect("refined twice");
-        assert_eq!(refined.trajectory.samples.len(), 41);
-        assert!(refined.reintegration_error_m <= coarse.reintegration_tol_m);
-        // The same program solved from the caller's start on 40 intervals: the same optimum
-        // (both converge to the defect tolerance 1e-8; 1e-6 relative leaves room for the
-        // different paths to it), reached in fewer iterations from the 20-interval solution.
-        let fine = Options {
-            intervals: 40,
-            ..Options::default()
-        };
-        let direct = super::super::solve(&problem, &fine, None).expect("direct");
+        let refined = solve_refined(&problem, &coarse, None, 1).expect("refined once");
+        assert_eq!(refined.trajectory.samples.len(), 21);
+        assert!(refined.reintegration_error_m <= 0.2);
+        // The same program from the straight-line guess (20 intervals are too few to coarsen):
+        // the same optimum (both converge to the SQP's tolerances; 1e-6 relative leaves room
+        // for the different paths to it), in more iterations than from the 10-interval
+        // solution.
+        let direct = super::super::solve(&problem, &options(20, 0.2), None).expect("direct");
         assert!((refined.duration_s - direct.duration_s).abs() <= 1e-6 * direct.duration_s);
         assert!(
             refined.iterations < direct.iterations,
@@ -137,5 +132,14 @@ mod tests {
             refined.iterations,
             direct.iterations
         );
+        // Two doublings for the default tolerance.
+        let coarse = options(10, 0.1);
+        assert!(matches!(
+            solve_refined(&problem, &coarse, None, 1),
+            Err(CollocationError::Reintegration { .. })
+        ));
+        let twice = solve_refined(&problem, &coarse, None, 2).expect("refined twice");
+        assert_eq!(twice.trajectory.samples.len(), 41);
+        assert!(twice.reintegration_error_m <= 0.1);
     }
 }

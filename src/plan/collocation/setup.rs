@@ -174,7 +174,9 @@ pub(super) fn build<'a>(
         fixed,
         terminal: xf,
         clearance,
-        clearance_m: problem.obstacles.clearance_m,
+        // Kept with a margin of the defect tolerance, up to which the SQP may violate it: the
+        // samples then keep the clearance itself, which `trajectory::verify` checks to 1e-9.
+        clearance_m: problem.obstacles.clearance_m + options.tol_defect,
         altitude_m: problem.from.position_m.z,
         scale,
         time_scale_s: t0,
