@@ -31,6 +31,9 @@ use nalgebra::{DMatrix, Vector3};
 /// Cap of the proximal weight `rho` (the trust region at its smallest).
 const RHO_MAX: f64 = 1e8;
 
+/// Rejected steps in a row, with `rho` at its cap, after which a run is stalled.
+const STUCK_LIMIT: usize = 5;
+
 /// The nonlinear program of one heading winding and one wind hypothesis.
 pub(crate) struct Nlp<'a> {
     pub tr: Transcription,
@@ -319,6 +322,8 @@ impl Nlp<'_> {
         let (mut mu, mut rho) = (1.0_f64, s.rho0);
         let mut last_step = f64::INFINITY;
         let mut last_decrease = f64::INFINITY;
+        // Consecutive rejected steps with the proximal weight at its cap.
+        let mut stuck = 0;
         let mut outcome = Outcome {
             z: z.clone(),
             iterations: 0,
@@ -471,6 +476,7 @@ impl Nlp<'_> {
             }
             match accepted {
                 Some(trial) => {
+                    stuck = 0;
                     last_step = direction
                         .iter()
                         .zip(&self.scale)
@@ -491,11 +497,15 @@ impl Nlp<'_> {
                     // Stalled: nothing moved, and the next QP would be this one again (same
                     // z and multipliers, the penalty unchanged, the proximal weight at its
                     // cap), so would every later iteration: give up now rather than at
-                    // `max_iterations`.
+                    // `max_iterations`. So too after `STUCK_LIMIT` rejections in a row at the
+                    // cap, where only the QP's round-off still moves the multipliers and the
+                    // penalty (S1 in the piecewise wind, winding 0: 90 such iterations).
+                    if rho >= RHO_MAX {
+                        stuck += 1;
+                    }
                     if rho >= RHO_MAX
-                        && mu <= mu_before
-                        && y == step.y_defects
-                        && nu == step.y_clearance
+                        && (stuck >= STUCK_LIMIT
+                            || (mu <= mu_before && y == step.y_defects && nu == step.y_clearance))
                     {
                         break;
                     }

@@ -499,3 +499,25 @@ fn a_stalled_winding_stops_before_the_iteration_budget() {
         Err(e) => panic!("{e}"),
     }
 }
+
+/// S1 in its piecewise wind (the peer's "pw-exact"), the literal final heading only (k = 0)
+/// from the straight-line guess: the coarse program's SQP reaches a point it cannot leave
+/// (steps rejected with the proximal weight and the penalty at their caps, the multipliers
+/// moved only by the QP's round-off) and ran its whole budget of 100 iterations there, then the
+/// fine one 33 more; stopped after a few such rejections, the whole leg stays below one budget.
+#[test]
+fn a_stuck_program_stops_after_a_few_rejections_at_the_cap() {
+    let m = s1();
+    let wind = WindField::new(&m.wind);
+    let p = leg(&m, &m.limits, &wind, &m.obstacles);
+    let o = Options {
+        windings: 0,
+        ..Options::default()
+    };
+    let s = solve(&p, &o, None).expect("a hypothesis of the wind phases converges");
+    assert!(
+        s.total_iterations < o.max_iterations,
+        "{} iterations",
+        s.total_iterations
+    );
+}
