@@ -31,6 +31,13 @@ use nalgebra::{DMatrix, Vector3};
 /// Cap of the proximal weight `rho` (the trust region at its smallest).
 const RHO_MAX: f64 = 1e8;
 
+/// Largest violation (m, rad, m/s) at which a rejected full step gets a second-order
+/// correction: farther from feasibility the correction rarely passes (bridge plan: 7 of 50
+/// tries at a violation of 1 or more, 7 of 19 between 0.1 and 1, 95 of 145 below 0.1), and
+/// each try is one more QP; without those the plans need 7 % (bridge), 8 % (S1) and 10 %
+/// (viaduct) less QP work (interior-point iterations times KKT size), with the same legs.
+const SOC_MAX_VIOLATION: f64 = 0.1;
+
 /// Rejected steps in a row, with `rho` at its cap, after which a run is stalled.
 const STUCK_LIMIT: usize = 5;
 
@@ -443,10 +450,11 @@ impl Nlp<'_> {
                     accepted = Some(trial);
                     break;
                 }
-                if attempt == 0 {
+                if attempt == 0 && viol_inf <= SOC_MAX_VIOLATION {
                     // Second-order correction (N&W 18.51): re-solve with the defects at the
                     // full step, `J p = J p_full - c(z + p_full)`, and try the corrected step
-                    // once at full length before backtracking (against the Maratos effect).
+                    // once at full length before backtracking (against the Maratos effect,
+                    // which is a matter near a solution: see `SOC_MAX_VIOLATION`).
                     let mut jp = vec![0.0; m];
                     for &(r, col, v) in &a_trip {
                         if r < m {
