@@ -73,6 +73,32 @@ fn heuristic_is_reproducible_from_the_seed() {
     assert_eq!(a, b);
 }
 
+/// The stall rule: a search stops once `max_stall` iterations in a row found nothing better,
+/// long before a large iteration cap, at the same point for the same seed; without the rule it
+/// runs to the cap.
+#[test]
+fn a_search_stops_after_its_stall_limit() {
+    let instance = load("A034-02f.vrp");
+    let stalling = Options {
+        max_stall: Some(100),
+        ..iterations(100_000, 3)
+    };
+    let a = route::solve(&instance, &stalling).expect("solves");
+    let b = route::solve(&instance, &stalling).expect("solves");
+    assert_eq!(a.routes, b.routes);
+    assert_eq!(a.iterations, b.iterations);
+    // At least the stall limit, and well below the cap (a 34-client instance improves within
+    // its first few hundred iterations).
+    assert!(
+        (100..10_000).contains(&a.iterations),
+        "{} iterations",
+        a.iterations
+    );
+    assert_valid(&instance, &a);
+    let capped = route::solve(&instance, &iterations(300, 3)).expect("solves");
+    assert_eq!(capped.iterations, 300);
+}
+
 #[test]
 fn fixed_fleet_acvrp_reaches_its_optimum() {
     // Fischetti, Toth & Vigo A034-02f: 33 clients, 2 vehicles, optimum 1406 (integer matrix).
