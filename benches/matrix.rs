@@ -31,8 +31,8 @@ fn bench_matrix(c: &mut Criterion) {
     )];
     if let Ok(paths) = std::env::var("MATRIX_MISSIONS") {
         for path in paths.split(':').filter(|p| !p.is_empty()) {
-            let source = std::fs::read_to_string(path)
-                .unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+            let source =
+                std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
             missions.push((path.to_string(), mission(&source, path)));
         }
     }

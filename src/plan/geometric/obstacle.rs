@@ -62,17 +62,17 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Op
         Ok(slack)
     };
     let step_s = sample_step_s(options, leg);
-    let gamma_max = leg
-        .profile
+    let profile = leg.profile();
+    let gamma_max = profile
         .gamma0_rad
         .abs()
-        .max(leg.profile.plateau_rad.abs())
-        .max(leg.profile.gammaf_rad.abs());
+        .max(profile.plateau_rad.abs())
+        .max(profile.gammaf_rad.abs());
     let cos_gamma = gamma_max.cos();
     let wind = leg.wind_mps.norm();
     let mut hit = None;
     let mut end = None;
-    leg.for_each_cell(|cell| {
+    leg.for_each_cell(|cell, dt| {
         let n = 4.0 * (cell.tau_s / step_s).ceil().clamp(1.0, 1e7);
         let h = cell.tau_s / n;
         let v_end = cell.start[3] + cell.piece.accel_mps2 * cell.tau_s;
@@ -99,7 +99,7 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Op
                 }
             }
         }
-        end = Some((*cell, cell.t0_s + leg.cell_time(cell, cell.tau_s)));
+        end = Some((*cell, cell.t0_s + dt));
         true
     });
     if hit.is_none() {
@@ -149,23 +149,31 @@ fn single_family(
         one.search.extra_windings = 1;
         one
     };
-    let mut calm: Vec<(f64, usize, Leg)> = (0..super::tangent::FAMILIES)
+    let mut calm: Vec<(f64, usize, Leg, super::AirBase)> = (0..super::tangent::FAMILIES)
         .filter_map(|family| {
-            let (leg, _) =
-                super::air_leg(problem, &env, from, to, &to.position_m, &one(family), 0).ok()?;
-            Some((leg.duration_s(), family, leg))
+            let base =
+                super::air_base(problem, &env, from, to, &to.position_m, &one(family)).ok()?;
+            let (leg, _) = super::air_leg_from(problem, &env, from, &base, 0).ok()?;
+            Some((leg.duration_s(), family, leg, base))
         })
         .collect();
     calm.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut best: Option<Leg> = None;
-    for (_, family, calm_leg) in calm {
+    for (_, family, calm_leg, base) in calm {
         // Only a leg faster than the best clear one so far is of use.
         let budget = best
             .as_ref()
             .map_or(budget_s, |b| b.duration_s().min(budget_s));
-        let Ok(leg) =
-            super::wind::solve_from(problem, &env, from, to, &one(family), calm_leg, budget)
-        else {
+        let Ok(leg) = super::wind::solve_from(
+            problem,
+            &env,
+            from,
+            to,
+            &one(family),
+            calm_leg,
+            &base,
+            budget,
+        ) else {
             continue;
         };
         let faster = best.as_ref().map_or(leg.duration_s() < budget_s, |b| {

@@ -9,13 +9,16 @@ use super::vertical::Profile;
 use crate::plan::Sample;
 use nalgebra::Vector3;
 
-/// A leg ready to be evaluated.
+/// A leg ready to be evaluated, its duration computed once (the searches compare legs by it
+/// many times).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leg {
-    pub path: Path2,
-    pub profile: Profile,
-    pub z0_m: f64,
+    path: Path2,
+    profile: Profile,
+    z0_m: f64,
+    /// The drift added to the air-relative track; the duration does not depend on it.
     pub wind_mps: Vector3<f64>,
+    duration_s: f64,
 }
 
 /// One cell: constant planar controls and one path-angle formula.
@@ -57,11 +60,50 @@ fn tau_for(ds: f64, v: f64, a: f64) -> f64 {
 }
 
 impl Leg {
-    /// Calls `f` on every cell in flight order; stops early when it returns `false`.
-    pub fn for_each_cell(&self, mut f: impl FnMut(&Cell) -> bool) {
+    pub fn new(path: Path2, profile: Profile, z0_m: f64, wind_mps: Vector3<f64>) -> Self {
+        let mut leg = Leg {
+            path,
+            profile,
+            z0_m,
+            wind_mps,
+            duration_s: 0.0,
+        };
+        let mut end = 0.0;
+        leg.walk(false, |c, dt| {
+            end = c.t0_s + dt;
+            true
+        });
+        leg.duration_s = end;
+        leg
+    }
+
+    /// The path-angle profile.
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    /// Calls `f` on every cell in flight order, with the cell's time (`cell_time(cell,
+    /// tau_s)`); stops early when it returns `false`.
+    pub fn for_each_cell(&self, f: impl FnMut(&Cell, f64) -> bool) {
+        self.walk(true, f);
+    }
+
+    /// The cells with their times. Without `positions` only the speed, arclength and time of
+    /// each cell are tracked (enough for [`Self::cell_time`], which uses nothing else), and the
+    /// cells' start positions and headings are left at the piece's start: the same arithmetic
+    /// as with them (the speed is `V0 + a t` in both closed forms of `propagate`), without the
+    /// trigonometry.
+    fn walk(&self, positions: bool, mut f: impl FnMut(&Cell, f64) -> bool) {
         let breaks = self.profile.breaks_m();
         let mut q = self.path.start;
         let (mut s, mut t) = (0.0, 0.0);
+        let at = |q: &State2, piece: &Piece, tau: f64| {
+            if positions {
+                propagate(q, piece, tau)
+            } else {
+                [q[0], q[1], q[2], q[3] + piece.accel_mps2 * tau]
+            }
+        };
         for piece in self.path.pieces() {
             let len = piece.length_m(q[3]);
             let mut tau_done = 0.0;
@@ -76,21 +118,21 @@ impl Leg {
                 if end <= tau_done || end.is_nan() || end > piece.duration_s {
                     continue;
                 }
-                let start = propagate(&q, piece, tau_done);
                 let cell = Cell {
-                    start,
+                    start: at(&q, piece, tau_done),
                     piece: Piece::new(end - tau_done, piece.turn_rate_radps, piece.accel_mps2),
                     s0_m: s + Piece::new(tau_done, 0.0, piece.accel_mps2).length_m(q[3]),
                     t0_s: t,
                     tau_s: end - tau_done,
                 };
-                if !f(&cell) {
+                let dt = self.cell_time(&cell, cell.tau_s);
+                if !f(&cell, dt) {
                     return;
                 }
-                t += self.cell_time(&cell, cell.tau_s);
+                t += dt;
                 tau_done = end;
             }
-            q = propagate(&q, piece, piece.duration_s);
+            q = at(&q, piece, piece.duration_s);
             s += len;
         }
     }
@@ -126,7 +168,7 @@ impl Leg {
     /// drops it when joining legs).
     pub fn samples(&self, step_s: f64, offset_s: f64, out: &mut Vec<Sample>) {
         let mut last: Option<(Cell, f64)> = None;
-        self.for_each_cell(|cell| {
+        self.for_each_cell(|cell, dt| {
             let n = (cell.tau_s / step_s).ceil().clamp(1.0, 1e7) as usize;
             let h = cell.tau_s / n as f64;
             for i in 0..n {
@@ -134,7 +176,7 @@ impl Leg {
                 let t = cell.t0_s + self.cell_time(cell, tau);
                 push(out, self.sample(cell, tau, t, offset_s));
             }
-            last = Some((*cell, cell.t0_s + self.cell_time(cell, cell.tau_s)));
+            last = Some((*cell, cell.t0_s + dt));
             true
         });
         match last {
@@ -155,12 +197,7 @@ impl Leg {
 
     /// Duration of the leg, s.
     pub fn duration_s(&self) -> f64 {
-        let mut end = 0.0;
-        self.for_each_cell(|c| {
-            end = c.t0_s + self.cell_time(c, c.tau_s);
-            true
-        });
-        end
+        self.duration_s
     }
 
     /// The sample at planar time `tau` into `cell`, at time `t_s` (given, so that it can be

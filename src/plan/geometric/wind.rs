@@ -11,7 +11,7 @@
 //! is ignored (the altitude is held).
 
 use super::timeline::Leg;
-use super::{air_leg, Envelope, GeometricError, Options};
+use super::{air_base, air_leg, air_leg_from, AirBase, Envelope, GeometricError, Options};
 use crate::ir::Configuration;
 use crate::plan::LegProblem;
 use nalgebra::Vector3;
@@ -40,12 +40,14 @@ pub fn solve(
     if !speed.is_finite() || speed >= env.speed_max_mps {
         return Err(GeometricError::WindTooStrong { wind_mps: speed });
     }
-    let (leg, _) = air_leg(problem, env, from, to, &to.position_m, options, 0)?;
-    solve_from(problem, env, from, to, options, leg, budget_s)
+    let base = air_base(problem, env, from, to, &to.position_m, options)?;
+    let (leg, _) = air_leg_from(problem, env, from, &base, 0)?;
+    solve_from(problem, env, from, to, options, leg, &base, budget_s)
 }
 
-/// [`solve`] given the calm-air leg `leg` (the air leg to the real target, from `air_leg`
-/// with the same options).
+/// [`solve`] given the calm-air leg `leg` and its base (the air leg to the real target, from
+/// `air_base` and `air_leg_from` with the same options).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_from(
     problem: &LegProblem,
     env: &Envelope,
@@ -53,6 +55,7 @@ pub(crate) fn solve_from(
     to: &Configuration,
     options: &Options,
     leg: Leg,
+    base: &AirBase,
     budget_s: f64,
 ) -> Result<Leg, GeometricError> {
     let w = steady_wind(problem);
@@ -66,6 +69,8 @@ pub(crate) fn solve_from(
     let mut last = GeometricError::WindNoConvergence {
         residual_m: f64::INFINITY,
     };
+    let mut memo = Memo::new();
+    memo.seed(&to.position_m, *base, leg);
     // A climb lengthened by full circles jumps by a circle's duration when their number
     // changes: if the arrival time sits on such a jump, fly one more circle throughout.
     for min_circles in 0..4 {
@@ -80,6 +85,7 @@ pub(crate) fn solve_from(
             (min_circles == 0).then_some(&leg),
             min_circles,
             budget_s,
+            &mut memo,
         ) {
             Ok(mut leg) => {
                 leg.wind_mps = w;
@@ -114,6 +120,7 @@ pub(crate) fn solve_from(
                 Some(&calm),
                 0,
                 budget_s,
+                &mut Memo::new(),
             ) {
                 leg.wind_mps = w;
                 if best
@@ -147,19 +154,17 @@ fn arrival(
     leg_0: Option<&Leg>,
     min_circles: u32,
     budget_s: f64,
+    memo: &mut Memo,
 ) -> Result<Leg, GeometricError> {
     let speed = w.norm();
-    let leg_at = |t: f64| {
-        air_leg(
-            problem,
-            env,
-            from,
-            to,
-            &(to.position_m - w * t),
-            options,
+    let mut leg_at = |t: f64| {
+        let to_m = to.position_m - w * t;
+        memo.leg(
+            &to_m,
             min_circles,
+            || air_base(problem, env, from, to, &to_m, options),
+            |base, k| air_leg_from(problem, env, from, base, k).map(|(leg, _)| leg),
         )
-        .map(|(leg, _)| leg)
     };
     let g = |leg: &Leg, t: f64| leg.duration_s() - t;
     // A search that already has a leg of `budget_s` stops as soon as the bracket is beyond it:
@@ -223,4 +228,94 @@ fn arrival(
     Err(GeometricError::WindNoConvergence {
         residual_m: speed * fa.abs().min(fb.abs()),
     })
+}
+
+/// Entries of a [`Memo`].
+const MEMO: usize = 16;
+
+/// The air legs of the first [`MEMO`] virtual targets evaluated by one [`solve_from`]: its
+/// retries with more circles start the root search again, and their first targets (`T = 0`,
+/// the calm duration, its doublings) are the same. Each keeps its [`AirBase`] (the planar
+/// construction and the climb, which do not depend on the circles asked for) and its leg with
+/// the climb's own circles, which is also the leg for any smaller number asked for. Keyed by
+/// the exact bits of the target, so a hit is the value the construction would compute again;
+/// no allocation.
+struct Memo {
+    len: usize,
+    entries: [Option<Entry>; MEMO],
+}
+
+struct Entry {
+    key: [u64; 3],
+    base: Result<AirBase, GeometricError>,
+    leg: Option<Leg>,
+}
+
+impl Memo {
+    fn new() -> Self {
+        Memo {
+            len: 0,
+            entries: std::array::from_fn(|_| None),
+        }
+    }
+
+    fn key(to_m: &Vector3<f64>) -> [u64; 3] {
+        [to_m.x.to_bits(), to_m.y.to_bits(), to_m.z.to_bits()]
+    }
+
+    /// Keeps a target's base and leg with no extra circle, if there is room.
+    fn seed(&mut self, to_m: &Vector3<f64>, base: AirBase, leg: Leg) {
+        if let Some(slot) = self.entries.get_mut(self.len) {
+            *slot = Some(Entry {
+                key: Self::key(to_m),
+                base: Ok(base),
+                leg: Some(leg),
+            });
+            self.len += 1;
+        }
+    }
+
+    /// The leg to `to_m` with at least `min_circles` circles: `leg_of(base_of(), min_circles)`,
+    /// from the memo when it has it.
+    fn leg(
+        &mut self,
+        to_m: &Vector3<f64>,
+        min_circles: u32,
+        base_of: impl FnOnce() -> Result<AirBase, GeometricError>,
+        leg_of: impl Fn(&AirBase, u32) -> Result<Leg, GeometricError>,
+    ) -> Result<Leg, GeometricError> {
+        let key = Self::key(to_m);
+        let found = self.entries[..self.len]
+            .iter()
+            .position(|e| e.as_ref().is_some_and(|e| e.key == key));
+        let i = match found {
+            Some(i) => i,
+            None => {
+                let base = base_of();
+                let Some(slot) = self.entries.get_mut(self.len) else {
+                    return leg_of(&base?, min_circles);
+                };
+                *slot = Some(Entry {
+                    key,
+                    base,
+                    leg: None,
+                });
+                self.len += 1;
+                self.len - 1
+            }
+        };
+        let Some(entry) = self.entries[i].as_mut() else {
+            return Err(GeometricError::NoConstruction);
+        };
+        let base = entry.base.as_ref().map_err(Clone::clone)?;
+        if min_circles > base.circles() {
+            return leg_of(base, min_circles);
+        }
+        if let Some(leg) = entry.leg {
+            return Ok(leg);
+        }
+        let leg = leg_of(base, min_circles)?;
+        entry.leg = Some(leg);
+        Ok(leg)
+    }
 }
