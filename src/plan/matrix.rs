@@ -3,7 +3,7 @@
 //! obstacle-aware, in the forecast wind at a given mission time. Asymmetric: the time from q_i
 //! to q_j depends on both configurations (position, heading, path angle, speed) and the wind.
 //!
-//! Computed in parallel (rayon, one task per row); each entry is independent, so the matrix is
+//! Computed in parallel (rayon, one task per entry); each entry is independent, so the matrix is
 //! the same whatever the thread count. A pair the generator cannot connect (e.g. a departure
 //! the wind pushes into an obstacle's clearance) is a forbidden arc, kept with its reason: the
 //! router avoids it, and a point left with no way in or out is reported by the planner.
@@ -37,32 +37,33 @@ pub fn travel_times(
     start_s: f64,
 ) -> TravelTimes {
     let yaw_rate = hover::yaw_rate_radps(mission);
-    let rows: Vec<Vec<Result<f64, GeometricError>>> = nodes
-        .par_iter()
-        .enumerate()
-        .map(|(i, from)| {
+    let n = nodes.len();
+    // One task per entry (rather than per row: a row of obstacle-bound legs costs many times a
+    // free one, and a small matrix has few rows per thread); collected in row-major order.
+    let entries: Vec<Result<f64, GeometricError>> = (0..n * n)
+        .into_par_iter()
+        .map(|k| {
+            let (i, j) = (k / n, k % n);
+            if i == j {
+                return Ok(0.0);
+            }
             // Row 0 is the base (`mission_nodes`).
+            let (from, to) = (nodes[i], nodes[j]);
             let may_yaw = hover::may_yaw(mission, i == 0, from.dwell_s);
-            nodes
-                .iter()
-                .enumerate()
-                .map(|(j, to)| {
-                    if i == j {
-                        return Ok(0.0);
-                    }
-                    let problem = LegProblem {
-                        from: from.config,
-                        to: to.config,
-                        limits: &mission.limits,
-                        wind,
-                        start_s,
-                        obstacles: &mission.obstacles,
-                    };
-                    hover::departure(&problem, may_yaw, yaw_rate).map(|(d, t)| d.yaw_s + t)
-                })
-                .collect()
+            let problem = LegProblem {
+                from: from.config,
+                to: to.config,
+                limits: &mission.limits,
+                wind,
+                start_s,
+                obstacles: &mission.obstacles,
+            };
+            hover::departure(&problem, may_yaw, yaw_rate).map(|(d, t)| d.yaw_s + t)
         })
         .collect();
+    let mut entries = entries.into_iter();
+    let rows: Vec<Vec<Result<f64, GeometricError>>> =
+        (0..n).map(|_| entries.by_ref().take(n).collect()).collect();
     let mut blocked = Vec::new();
     let seconds = rows
         .into_iter()

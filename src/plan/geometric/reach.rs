@@ -60,24 +60,25 @@ fn max_cos(lo: f64, hi: f64, nu: f64) -> f64 {
 }
 
 /// The velocity set over one step: horizontal airspeed in `[rho_lo, rho_hi]`, heading in
-/// `[d_lo, d_hi]`, plus the horizontal wind; vertical speed in `[vz_lo, vz_hi]`.
+/// `[d_lo, d_hi]` (plus the horizontal wind, added by the caller); vertical speed in
+/// `[vz_lo, vz_hi]` (wind included).
 #[derive(Debug, Clone, Copy)]
 struct StepSet {
     rho_lo: f64,
     rho_hi: f64,
     d_lo: f64,
     d_hi: f64,
-    wind: Vector2<f64>,
     vz_lo: f64,
     vz_hi: f64,
 }
 
 impl StepSet {
-    /// `max n . v` over the set, `n = (cos nu, sin nu)`.
-    fn support(&self, nu: f64) -> f64 {
+    /// `max n . v` over the set, `n = (cos nu, sin nu)`; `wind_along` is `n . wind` (the same
+    /// for every step: computed once per direction).
+    fn support(&self, nu: f64, wind_along: f64) -> f64 {
         let mc = max_cos(self.d_lo, self.d_hi, nu);
         let rho = if mc >= 0.0 { self.rho_hi } else { self.rho_lo };
-        rho * mc + self.wind.x * nu.cos() + self.wind.y * nu.sin()
+        rho * mc + wind_along
     }
 }
 
@@ -192,7 +193,6 @@ pub fn trapped(
                 rho_hi: v_hi * cos_max,
                 d_lo: chi0 + rate.0 * t,
                 d_hi: chi0 + rate.1 * t,
-                wind: w_ground.xy(),
                 vz_lo: vz_lo + w_ground.z,
                 vz_hi: vz_hi + w_ground.z,
             }
@@ -215,10 +215,14 @@ pub fn trapped(
         let perp = Vector2::new(-n.y, n.x);
         let (mut along, mut lat_lo, mut lat_hi) = (0.0, 0.0_f64, 0.0_f64);
         let (mut run_lo, mut run_hi) = (0.0_f64, 0.0_f64);
+        let wind = w_ground.xy();
+        let (back, left, right) = (nu + PI, nu + FRAC_PI_2, nu - FRAC_PI_2);
+        let wind_along = |nu: f64| wind.x * nu.cos() + wind.y * nu.sin();
+        let (w_back, w_left, w_right) = (wind_along(back), wind_along(left), wind_along(right));
         for (s, &(zl, zh)) in sets.iter().zip(&z) {
-            along -= s.support(nu + PI) * dt;
-            lat_hi += s.support(nu + FRAC_PI_2) * dt;
-            lat_lo -= s.support(nu - FRAC_PI_2) * dt;
+            along -= s.support(back, w_back) * dt;
+            lat_hi += s.support(left, w_left) * dt;
+            lat_lo -= s.support(right, w_right) * dt;
             run_lo = run_lo.min(lat_lo);
             run_hi = run_hi.max(lat_hi);
             if along <= 0.0 {

@@ -220,7 +220,7 @@ impl Tangent<'_> {
         t1 + t2
     }
 
-    fn at(&self, theta: f64) -> (At, (f64, f64, f64), (f64, f64, f64)) {
+    fn at(&self, theta: f64) -> Eval {
         let (_, _, psi) = self.times(theta);
         self.at_sc(theta, psi.sin_cos())
     }
@@ -297,7 +297,7 @@ fn combination(
     let (mut prev_theta, sc, p1) = points[0];
     let first = tangent.at_p1(prev_theta, sc, p1);
     if first.cross == 0.0 {
-        finish(env, tangent, 0.0, best);
+        finish(env, tangent, 0.0, None, best);
     }
     // The tangent equation at the previous grid point, when evaluated.
     let mut prev = Some(first);
@@ -335,8 +335,8 @@ fn combination(
             // Only tangents flown forward are legs; a root whose ends both point backward
             // cannot be one.
             if cur.along >= 0.0 || before.along >= 0.0 {
-                let root = refine(tangent, prev_theta, before.cross, theta, cur.cross);
-                finish(env, tangent, root, best);
+                let (root, at) = refine(tangent, prev_theta, before.cross, theta, cur.cross);
+                finish(env, tangent, root, at, best);
             }
         }
         (prev, prev_phi, prev_theta) = (Some(cur), cur.phi, theta);
@@ -349,9 +349,11 @@ fn combination(
 /// tangent's heading as theta changes (dP1/dtheta = V1 (cos psi, sin psi) / |w1|, and P2 the
 /// same with V2 / |w2|), so only the rotation of the heading changes `cross`:
 /// `d cross / d theta = -s1 along` (derived from the definitions in the module header).
-fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f64 {
+/// Also returns the tangent equation at the root when it was the last point evaluated (the
+/// leg is built from it).
+fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> (f64, Option<Eval>) {
     if fb == 0.0 || fb.abs() < 1e-10 {
-        return b;
+        return (b, None);
     }
     // The first point: regula falsi.
     let mut x = b - fb * (b - a) / (fb - fa);
@@ -359,9 +361,10 @@ fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f6
         if !(x.is_finite() && x > a.min(b) && x < a.max(b)) {
             x = 0.5 * (a + b);
         }
-        let f = tangent.at(x).0;
+        let eval = tangent.at(x);
+        let f = eval.0;
         if f.cross == 0.0 || f.cross.abs() < 1e-10 {
-            return x;
+            return (x, Some(eval));
         }
         if f.cross * fa < 0.0 {
             b = x;
@@ -369,16 +372,26 @@ fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f6
             (a, fa) = (x, f.cross);
         }
         if (b - a).abs() <= 1e-15 * (1.0 + b.abs()) {
-            return x;
+            return (x, Some(eval));
         }
         x -= f.cross / (-tangent.s1() * f.along);
     }
-    x
+    (x, None)
 }
 
-/// Builds the leg of a tangent root and keeps it if it is the fastest so far.
-fn finish(env: &Envelope, tangent: &Tangent, theta: f64, best: &mut Option<(f64, Path2)>) {
-    let (at, p1, p2) = tangent.at(theta);
+/// [`Tangent::at`]: the tangent equation and both free ends.
+type Eval = (At, (f64, f64, f64), (f64, f64, f64));
+
+/// Builds the leg of a tangent root (`eval`: `tangent.at(theta)` if known) and keeps it if it
+/// is the fastest so far.
+fn finish(
+    env: &Envelope,
+    tangent: &Tangent,
+    theta: f64,
+    eval: Option<Eval>,
+    best: &mut Option<(f64, Path2)>,
+) {
+    let (at, p1, p2) = eval.unwrap_or_else(|| tangent.at(theta));
     // A root of cross with a (slightly) negative along is a zero-length tangent up to rounding.
     if at.along < -1e-9 {
         return;

@@ -168,7 +168,10 @@ pub fn design(
     let (lo, hi) = plateau_range(v, vmax, g0, gf, total_m)?;
     let at = |gc: f64| with_plateau(v, vmax, g0, gc, gf, total_m);
     let (plo, phi) = (at(lo)?, at(hi)?);
-    if dz_m < plo.dz_at(total_m) - 1e-12 || dz_m > phi.dz_at(total_m) + 1e-12 {
+    // The altitude error at each plateau is computed once and kept (`ta`, `tb` at the bracket's
+    // ends, unscaled by the Illinois step) for the final choice.
+    let (zlo, zhi) = (plo.dz_at(total_m), phi.dz_at(total_m));
+    if dz_m < zlo - 1e-12 || dz_m > zhi + 1e-12 {
         return None;
     }
     // The altitude gained grows with the plateau (the profile rises pointwise): Illinois
@@ -178,7 +181,8 @@ pub fn design(
     // ulps, bisecting instead when a step leaves the bracket.
     let f = |gc: f64| at(gc).map(|p| p.dz_at(total_m) - dz_m);
     let (mut a, mut b) = (lo, hi);
-    let (mut fa, mut fb) = (plo.dz_at(total_m) - dz_m, phi.dz_at(total_m) - dz_m);
+    let (mut fa, mut fb) = (zlo - dz_m, zhi - dz_m);
+    let (mut ta, mut tb) = (fa, fb);
     for _ in 0..200 {
         if fa.abs() < 1e-12 || fb.abs() < 1e-12 {
             break;
@@ -196,17 +200,15 @@ pub fn design(
             break;
         };
         if fc * fb < 0.0 {
-            (a, fa) = (b, fb);
+            (a, fa, ta) = (b, fb, tb);
         } else {
             fa *= 0.5;
         }
-        (b, fb) = (c, fc);
+        (b, fb, tb) = (c, fc, fc);
     }
     let pa = at(a)?;
     let pb = at(b)?;
-    let ea = (pa.dz_at(total_m) - dz_m).abs();
-    let eb = (pb.dz_at(total_m) - dz_m).abs();
-    Some(if ea <= eb { pa } else { pb })
+    Some(if ta.abs() <= tb.abs() { pa } else { pb })
 }
 
 /// At most this many circles (a climb of ~1000 circles is not a leg but a mission error).
