@@ -160,10 +160,14 @@ fn single_family(
     calm.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut best: Option<Leg> = None;
     for (_, family, calm_leg, base) in calm {
-        // Only a leg faster than the best clear one so far is of use.
-        let budget = best
-            .as_ref()
-            .map_or(budget_s, |b| b.duration_s().min(budget_s));
+        // Only a leg faster than the best clear one so far is of use (and none slower than
+        // `budget_s` is kept): the budget is hard.
+        let budget = super::wind::Budget {
+            s: best
+                .as_ref()
+                .map_or(budget_s, |b| b.duration_s().min(budget_s)),
+            hard: true,
+        };
         let Ok(leg) = super::wind::solve_from(
             problem,
             &env,

@@ -42,7 +42,22 @@ pub fn solve(
     }
     let base = air_base(problem, env, from, to, &to.position_m, options)?;
     let (leg, _) = air_leg_from(problem, env, from, &base, 0)?;
-    solve_from(problem, env, from, to, options, leg, &base, budget_s)
+    let budget = Budget {
+        s: budget_s,
+        hard: false,
+    };
+    solve_from(problem, env, from, to, options, leg, &base, budget)
+}
+
+/// A bound on the legs a search can use: one slower than `s` seconds may be refused (and is
+/// never returned by [`solve_from`] when `hard`: then a retry with more circles is not even
+/// tried when a lower bound of its legs is beyond `s`, and the error is the last one tried).
+/// `free_leg`'s budget is soft: its caller goes on searching when a slow leg it gets violates
+/// the clearance, so the same slow leg must come back.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Budget {
+    pub s: f64,
+    pub hard: bool,
 }
 
 /// [`solve`] given the calm-air leg `leg` and its base (the air leg to the real target, from
@@ -56,8 +71,9 @@ pub(crate) fn solve_from(
     options: &Options,
     leg: Leg,
     base: &AirBase,
-    budget_s: f64,
+    budget: Budget,
 ) -> Result<Leg, GeometricError> {
+    let budget_s = budget.s;
     let w = steady_wind(problem);
     let speed = w.norm();
     if !speed.is_finite() || speed >= env.speed_max_mps {
@@ -74,6 +90,12 @@ pub(crate) fn solve_from(
     // A climb lengthened by full circles jumps by a circle's duration when their number
     // changes: if the arrival time sits on such a jump, fly one more circle throughout.
     for min_circles in 0..4 {
+        if budget.hard
+            && min_circles > 0
+            && circles_bound_s(env, from, to, speed, min_circles) > budget_s
+        {
+            break;
+        }
         match arrival(
             problem,
             env,
@@ -136,6 +158,33 @@ pub(crate) fn solve_from(
         }
     }
     Err(last)
+}
+
+/// A lower bound (s) of every leg with at least `circles` full circles from `from` to `to` in
+/// a wind of `wind_mps` (derived): its planar time `P = P_c + P_o` holds the circles' `P_c >=
+/// C = 2 pi circles / w+`, which bring the air track back where they started, and the rest,
+/// flown at most at `V_max`; the ground displacement `d` (horizontal) is the air one plus `W T`,
+/// so `d <= V_max P_o + |W| T`, and the duration `T >= P` (the path angle only slows the
+/// planar time down), hence `T >= (C V_max + d) / (V_max + |W|)`. 1e-5 m of the distance is
+/// left for the construction's own miss (1e-10 m against the wind, the tangent's 1e-10 m) and
+/// 1e-9 relative for the quadrature's rounding (1e-15), so the bound holds for the computed
+/// durations.
+fn circles_bound_s(
+    env: &Envelope,
+    from: &Configuration,
+    to: &Configuration,
+    wind_mps: f64,
+    circles: u32,
+) -> f64 {
+    let loops_s = std::f64::consts::TAU * f64::from(circles) / env.turn_left_radps;
+    let d_m = (to.position_m - from.position_m).xy().norm();
+    let v = env.speed_max_mps;
+    let bound = (loops_s * v + d_m - 1e-5) / (v + wind_mps) * (1.0 - 1e-9) - 1e-9;
+    if bound.is_finite() {
+        bound
+    } else {
+        0.0
+    }
 }
 
 /// The root of `g(T) = duration(air leg to p_f - W T) - T` (none beyond `budget_s`), bracketed from `g(0) > 0` by
