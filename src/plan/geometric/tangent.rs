@@ -54,6 +54,13 @@ impl Default for Search {
     }
 }
 
+/// The winding (extra full turns of the final spiral) of the one family `search` asks for, if
+/// it asks for one (numbered as in [`best_leg`]).
+pub fn family_winding(search: &Search) -> Option<u32> {
+    let windings = search.extra_windings.min(1) + 1;
+    search.family.map(|f| (f % windings as usize) as u32)
+}
+
 /// The fastest spiral-tangent-spiral leg from `q0` to `qf`, or `None` when no combination has a
 /// common tangent long enough for its speed change.
 pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Option<Path2> {

@@ -90,10 +90,7 @@ pub(crate) fn solve_from(
     // A climb lengthened by full circles jumps by a circle's duration when their number
     // changes: if the arrival time sits on such a jump, fly one more circle throughout.
     for min_circles in 0..4 {
-        if budget.hard
-            && min_circles > 0
-            && circles_bound_s(env, from, to, speed, min_circles) > budget_s
-        {
+        if budget.hard && legs_bound_s(env, from, to, options, speed, min_circles) > budget_s {
             break;
         }
         match arrival(
@@ -165,21 +162,29 @@ pub(crate) fn solve_from(
 /// C = 2 pi circles / w+`, which bring the air track back where they started, and the rest,
 /// flown at most at `V_max`; the ground displacement `d` (horizontal) is the air one plus `W T`,
 /// so `d <= V_max P_o + |W| T`, and the duration `T >= P` (the path angle only slows the
-/// planar time down), hence `T >= (C V_max + d) / (V_max + |W|)`. 1e-5 m of the distance is
-/// left for the construction's own miss (1e-10 m against the wind, the tangent's 1e-10 m) and
-/// 1e-9 relative for the quadrature's rounding (1e-15), so the bound holds for the computed
-/// durations.
-fn circles_bound_s(
+/// planar time down), hence `T >= (C V_max + d) / (V_max + |W|)`. A family of winding 1
+/// (`options.search.family`) also turns a full final turn, `P_o >= 2 pi / max |w|` (in the
+/// too-close fallback too: both halves are of the family), so `T >= C + 2 pi / max |w|`.
+/// 1e-5 m of the distance is left for the construction's own miss (1e-10 m against the wind,
+/// the tangent's 1e-10 m) and 1e-9 relative for the rounding of the durations (1e-15), so the
+/// bound holds for the computed ones.
+fn legs_bound_s(
     env: &Envelope,
     from: &Configuration,
     to: &Configuration,
+    options: &Options,
     wind_mps: f64,
     circles: u32,
 ) -> f64 {
     let loops_s = std::f64::consts::TAU * f64::from(circles) / env.turn_left_radps;
     let d_m = (to.position_m - from.position_m).xy().norm();
     let v = env.speed_max_mps;
-    let bound = (loops_s * v + d_m - 1e-5) / (v + wind_mps) * (1.0 - 1e-9) - 1e-9;
+    let reach = (loops_s * v + d_m - 1e-5) / (v + wind_mps);
+    let turn_s = match super::tangent::family_winding(&options.search) {
+        Some(m) if m > 0 => std::f64::consts::TAU / env.turn_left_radps.max(-env.turn_right_radps),
+        _ => 0.0,
+    };
+    let bound = reach.max(loops_s + turn_s) * (1.0 - 1e-9) - 1e-9;
     if bound.is_finite() {
         bound
     } else {
