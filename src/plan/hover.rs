@@ -105,7 +105,34 @@ pub fn departure(
     may_yaw: bool,
     yaw_rate_radps: f64,
 ) -> Result<(Departure, f64), GeometricError> {
-    match geometric::leg_time(problem) {
+    from_own(
+        problem,
+        may_yaw,
+        yaw_rate_radps,
+        geometric::leg_time(problem),
+    )
+}
+
+/// [`departure`] given the fail-fast test of the point's own heading's leg
+/// (`geometric::leg_time_with_ends`): the travel-time matrix tests each node once.
+pub fn departure_with_ends(
+    problem: &LegProblem,
+    may_yaw: bool,
+    yaw_rate_radps: f64,
+    ends: impl FnOnce() -> Option<usize>,
+) -> Result<(Departure, f64), GeometricError> {
+    let own = geometric::leg_time_with_ends(problem, ends);
+    from_own(problem, may_yaw, yaw_rate_radps, own)
+}
+
+/// [`departure`] given the leg time with the point's own heading.
+fn from_own(
+    problem: &LegProblem,
+    may_yaw: bool,
+    yaw_rate_radps: f64,
+    own: Result<f64, GeometricError>,
+) -> Result<(Departure, f64), GeometricError> {
+    match own {
         Ok(t) => Ok((Departure::as_written(&problem.from), t)),
         Err(e) if may_yaw && heading_may_help(&e) => yawed(problem, yaw_rate_radps).ok_or(e),
         Err(e) => Err(e),

@@ -11,11 +11,14 @@
 //! A hovering vehicle may yaw on the spot before leaving the base or a point it dwells at
 //! (`plan::hover`): its entry is then the yaw plus the leg from the chosen departure heading.
 
-use super::geometric::GeometricError;
+use super::geometric::obstacle::trapped_end;
+use super::geometric::reach::End;
+use super::geometric::{GeometricError, Options};
 use super::{hover, LegProblem};
-use crate::ir::{Mission, Node};
+use crate::ir::{Configuration, Mission, Node};
 use crate::wind::WindField;
 use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// The matrix and, for the pairs the fast generator could not connect, why.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,6 +41,10 @@ pub fn travel_times(
 ) -> TravelTimes {
     let yaw_rate = hover::yaw_rate_radps(mission);
     let n = nodes.len();
+    // The fail-fast test of each node as a departure and as an arrival (the same for its whole
+    // row and column, in the matrix's steady wind), run on first use.
+    let departures: Vec<OnceLock<Option<usize>>> = (0..n).map(|_| OnceLock::new()).collect();
+    let arrivals: Vec<OnceLock<Option<usize>>> = (0..n).map(|_| OnceLock::new()).collect();
     // One task per entry (rather than per row: a row of obstacle-bound legs costs many times a
     // free one, and a small matrix has few rows per thread); collected in row-major order.
     let entries: Vec<Result<f64, GeometricError>> = (0..n * n)
@@ -58,7 +65,14 @@ pub fn travel_times(
                 start_s,
                 obstacles: &mission.obstacles,
             };
-            hover::departure(&problem, may_yaw, yaw_rate).map(|(d, t)| d.yaw_s + t)
+            let options = Options::default();
+            let ends = || {
+                let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
+                departures[i]
+                    .get_or_init(|| test(&from.config, End::Departure))
+                    .or_else(|| *arrivals[j].get_or_init(|| test(&to.config, End::Arrival)))
+            };
+            hover::departure_with_ends(&problem, may_yaw, yaw_rate, ends).map(|(d, t)| d.yaw_s + t)
         })
         .collect();
     let mut entries = entries.into_iter();

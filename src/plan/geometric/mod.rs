@@ -205,6 +205,15 @@ pub fn leg_time_with(problem: &LegProblem, options: &Options) -> Result<f64, Geo
     Ok(obstacle::route(problem, options)?.duration_s())
 }
 
+/// [`leg_time`] given the fail-fast test of the leg's ends (see
+/// [`obstacle::route_with_ends`]; the travel-time matrix tests each node once).
+pub fn leg_time_with_ends(
+    problem: &LegProblem,
+    ends: impl FnOnce() -> Option<usize>,
+) -> Result<f64, GeometricError> {
+    Ok(obstacle::route_with_ends(problem, &Options::default(), ends)?.duration_s())
+}
+
 /// The leg between two configurations (ground frame) in the problem's limits and wind,
 /// ignoring obstacles. With a finite `budget_s`, a windy leg that would last longer may be
 /// refused early ([`GeometricError::NoConstruction`]; see `wind::solve`): for searches that

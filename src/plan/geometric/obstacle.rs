@@ -198,19 +198,43 @@ fn trapped_ends(
     to: &Configuration,
     options: &Options,
 ) -> Option<usize> {
+    trapped_end(problem, from, End::Departure, options)
+        .or_else(|| trapped_end(problem, to, End::Arrival, options))
+}
+
+/// The fail-fast test of one end `c` of a leg of `problem` (its limits, obstacles and steady
+/// wind): the same for every leg from (or to) `c` in that wind, so the travel-time matrix runs
+/// it once per node ([`route_with_ends`]).
+pub fn trapped_end(
+    problem: &LegProblem,
+    c: &Configuration,
+    end: End,
+    options: &Options,
+) -> Option<usize> {
     let wind = super::wind::steady_wind(problem);
     let step = if options.sample_step_s > 0.0 {
         options.sample_step_s.max(1e-3)
     } else {
         Options::default().sample_step_s
     };
-    let obstacles = &problem.obstacles;
-    reach::trapped(from, End::Departure, problem.limits, obstacles, &wind, step)
-        .or_else(|| reach::trapped(to, End::Arrival, problem.limits, obstacles, &wind, step))
+    reach::trapped(c, end, problem.limits, &problem.obstacles, &wind, step)
 }
 
 /// The leg of `problem`, with a detour around the first obstacle hit if needed.
 pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, GeometricError> {
+    route_with_ends(problem, options, || {
+        trapped_ends(problem, &problem.from, &problem.to, options)
+    })
+}
+
+/// [`route`] given the fail-fast test of the leg's ends (`trapped_end` of the start as a
+/// departure, or else of the target as an arrival), called only when the direct leg hits an
+/// obstacle.
+pub fn route_with_ends(
+    problem: &LegProblem,
+    options: &Options,
+    ends: impl FnOnce() -> Option<usize>,
+) -> Result<Route, GeometricError> {
     let (from, to) = (&problem.from, &problem.to);
     let direct = free_leg(problem, from, to, options, f64::INFINITY)?;
     let Some(first_hit) = first_violation(problem, &direct, options) else {
@@ -223,7 +247,7 @@ pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, Geometric
         obstacle: problem.obstacles.items[i].name.clone(),
     };
     if options.fail_fast {
-        if let Some(i) = trapped_ends(problem, from, to, options) {
+        if let Some(i) = ends() {
             return Err(blocked(i));
         }
     }
