@@ -373,3 +373,160 @@ impl Memo {
         Ok(leg)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::{Interval, Limits, Obstacles, VerticalLimits};
+    use crate::plan::geometric::tangent::{Search, FAMILIES};
+    use crate::testing::Rng;
+    use crate::wind::WindField;
+
+    /// Steep climbs on short legs (so that circles are needed) in 1.5 m/s of wind.
+    fn limits() -> Limits {
+        Limits {
+            speed_mps: Interval { min: 0.2, max: 4.0 },
+            vertical: Some(VerticalLimits {
+                path_angle_rad: Interval {
+                    min: -0.35,
+                    max: 0.35,
+                },
+                climb_rate_radps: Interval {
+                    min: -0.26,
+                    max: 0.26,
+                },
+            }),
+            turn_rate_radps: Interval {
+                min: -0.6,
+                max: 0.5,
+            },
+            accel_mps2: Interval {
+                min: -1.25,
+                max: 1.0,
+            },
+            span: Default::default(),
+        }
+    }
+
+    fn config(rng: &mut Rng, spread_m: f64) -> Configuration {
+        Configuration {
+            position_m: Vector3::new(
+                spread_m * rng.uniform(),
+                spread_m * rng.uniform(),
+                20.0 * rng.uniform(),
+            ),
+            path_angle_rad: 0.3 * (rng.uniform() - 0.5),
+            heading_rad: std::f64::consts::TAU * rng.uniform(),
+            speed_mps: 0.5 + 3.0 * rng.uniform(),
+        }
+    }
+
+    /// Every arrival with `k` extra circles, for the default search and a few single families
+    /// (of windings 0 and 1), on random pairs, computed with a fresh memo and with one memo
+    /// shared by the retries (which must agree); `check(problem, k, options, leg)` sees each.
+    fn arrivals(
+        seed: u64,
+        check: impl Fn(&LegProblem, u32, &Options, &Result<Leg, GeometricError>),
+    ) {
+        let limits = limits();
+        let obstacles = Obstacles {
+            clearance_m: 0.0,
+            items: Vec::new(),
+        };
+        let field = WindField::constant(Vector3::new(1.2, -0.9, 0.0));
+        let mut rng = Rng(seed);
+        let env = Envelope::from_limits(&limits).unwrap_or_else(|e| panic!("{e}"));
+        for _ in 0..12 {
+            let (from, to) = (config(&mut rng, 40.0), config(&mut rng, 40.0));
+            let problem = LegProblem {
+                from,
+                to,
+                limits: &limits,
+                wind: &field,
+                start_s: 0.0,
+                obstacles: &obstacles,
+            };
+            let w = steady_wind(&problem);
+            for family in [None, Some(1), Some(FAMILIES - 1), Some(FAMILIES / 2)] {
+                let options = Options {
+                    search: Search {
+                        family,
+                        all_turn_pairs: family.is_some(),
+                        ..Search::default()
+                    },
+                    ..Options::default()
+                };
+                let Ok((calm, _)) =
+                    air_leg(&problem, &env, &from, &to, &to.position_m, &options, 0)
+                else {
+                    continue;
+                };
+                let mut shared = Memo::new();
+                for k in 0..4 {
+                    let run = |memo: &mut Memo| {
+                        let leg_0 = (k == 0).then_some(&calm);
+                        let calm_s = calm.duration_s();
+                        arrival(
+                            &problem,
+                            &env,
+                            &from,
+                            &to,
+                            &options,
+                            w,
+                            calm_s,
+                            leg_0,
+                            k,
+                            f64::INFINITY,
+                            memo,
+                        )
+                    };
+                    let fresh = run(&mut Memo::new());
+                    assert_eq!(run(&mut shared), fresh, "the memo changed a leg");
+                    check(&problem, k, &options, &fresh);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_memo_shared_by_the_retries_gives_the_legs_computed_afresh() {
+        let circles = std::cell::Cell::new(0);
+        arrivals(0x3e30, |_, k, _, leg| {
+            if k > 0 && leg.is_ok() {
+                circles.set(circles.get() + 1);
+            }
+        });
+        assert!(circles.get() > 10, "{} retries with circles", circles.get());
+    }
+
+    #[test]
+    fn no_leg_beats_the_lower_bound_of_its_circles_and_windings() {
+        let count = std::cell::Cell::new(0usize);
+        let winding_1 = std::cell::Cell::new(0usize);
+        arrivals(0x3e31, |problem, k, options, leg| {
+            let Ok(leg) = leg else {
+                return;
+            };
+            let env = Envelope::from_limits(problem.limits).unwrap_or_else(|e| panic!("{e}"));
+            let wind = steady_wind(problem).norm();
+            let bound = legs_bound_s(&env, &problem.from, &problem.to, options, wind, k);
+            // The bound keeps its own margins for the rounding: no tolerance here.
+            assert!(
+                leg.duration_s() >= bound,
+                "{} s below its bound {bound} s (k = {k}, {:?})",
+                leg.duration_s(),
+                options.search.family
+            );
+            count.set(count.get() + 1);
+            if super::super::tangent::family_winding(&options.search) == Some(1) {
+                winding_1.set(winding_1.get() + 1);
+            }
+        });
+        assert!(count.get() > 100, "{} legs", count.get());
+        assert!(
+            winding_1.get() > 10,
+            "{} legs of winding 1",
+            winding_1.get()
+        );
+    }
+}
