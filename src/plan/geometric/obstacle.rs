@@ -217,7 +217,7 @@ pub fn trapped_end(
     } else {
         Options::default().sample_step_s
     };
-    reach::trapped(c, end, problem.limits, &problem.obstacles, &wind, step)
+    reach::trapped(c, end, problem.limits, problem.obstacles, &wind, step)
 }
 
 /// The leg of `problem`, with a detour around the first obstacle hit if needed.
