@@ -149,17 +149,24 @@ fn single_family(
         one.search.extra_windings = 1;
         one
     };
-    let mut calm: Vec<(f64, usize, Leg, super::AirBase)> = (0..super::tangent::FAMILIES)
+    let calm: Vec<(usize, Leg, super::AirBase)> = (0..super::tangent::FAMILIES)
         .filter_map(|family| {
             let base =
                 super::air_base(problem, &env, from, to, &to.position_m, &one(family)).ok()?;
             let (leg, _) = super::air_leg_from(problem, &env, from, &base, 0).ok()?;
-            Some((leg.duration_s(), family, leg, base))
+            Some((family, leg, base))
         })
         .collect();
-    calm.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    // Sorted by (duration, family) through indices: the legs and bases are large to move.
+    let mut order: Vec<(f64, usize, usize)> = calm
+        .iter()
+        .enumerate()
+        .map(|(k, (family, leg, _))| (leg.duration_s(), *family, k))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut best: Option<Leg> = None;
-    for (_, family, calm_leg, base) in calm {
+    for &(_, family, k) in &order {
+        let (_, calm_leg, base) = &calm[k];
         // Only a leg faster than the best clear one so far is of use (and none slower than
         // `budget_s` is kept): the budget is hard.
         let budget = super::wind::Budget {
@@ -174,8 +181,8 @@ fn single_family(
             from,
             to,
             &one(family),
-            calm_leg,
-            &base,
+            *calm_leg,
+            base,
             budget,
         ) else {
             continue;
