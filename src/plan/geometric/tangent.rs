@@ -48,7 +48,7 @@ impl Default for Search {
         Search {
             all_turn_pairs: false,
             extra_windings: 1,
-            grid: 16,
+            grid: SMALL_GRID,
             family: None,
         }
     }
@@ -87,8 +87,18 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
     let wanted = |pair: usize, r1: usize, r2: usize, m: u32| {
         search.family.is_none_or(|f| f == index(pair, r1, r2, m))
     };
-    // One buffer for the grids of every initial spiral.
-    let mut grid_buf = [(0.0, (0.0, 0.0), (0.0, 0.0, 0.0)); MAX_GRID + 1];
+    // One buffer for the grids of every initial spiral (on the stack up to the default grid's
+    // size, the searches' usual one; else on the heap).
+    let n_grid = search.grid.clamp(2, MAX_GRID);
+    let empty: GridPoint = (0.0, (0.0, 0.0), (0.0, 0.0, 0.0));
+    let mut small = [empty; SMALL_GRID + 1];
+    let mut large = Vec::new();
+    let grid_buf: &mut [GridPoint] = if n_grid <= SMALL_GRID {
+        &mut small
+    } else {
+        large.resize(n_grid + 1, empty);
+        &mut large
+    };
     // Every winding 0 first: the extra full turn of winding 1 makes those legs slow, and a
     // good best leg lets the bounds below skip most of them.
     for m in 0..windings {
@@ -136,7 +146,7 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
                     }
                     let points = match grid {
                         Some(points) => points,
-                        None => initial_grid(&si, sc0, d1, search.grid, &mut grid_buf),
+                        None => initial_grid(&si, sc0, d1, search.grid, grid_buf),
                     };
                     grid = Some(points);
                     combination(env, &tangent, points, &mut best);
@@ -265,11 +275,14 @@ impl Tangent<'_> {
 /// Largest grid (intervals over theta).
 const MAX_GRID: usize = 64;
 
+/// The default grid (`Search::default().grid`): grids up to it need no allocation.
+const SMALL_GRID: usize = 16;
+
 /// One grid point of an initial spiral: theta, (sin, cos) of psi, and the free end (x, y, V).
 type GridPoint = (f64, (f64, f64), (f64, f64, f64));
 
 /// The initial spiral at `grid` + 1 angles evenly spaced over [0, 2 pi] (written into
-/// `points`, which is returned cut to them). psi advances by
+/// `points`, at least that long, which is returned cut to them). psi advances by
 /// `s1 * step` per point: (sin, cos) are rotated instead of recomputed (64 rotations drift by
 /// ~1e-14, and roots are refined with exact sines anyway).
 fn initial_grid<'a>(
@@ -277,7 +290,7 @@ fn initial_grid<'a>(
     chi0_sc: (f64, f64),
     s1: f64,
     grid: usize,
-    points: &'a mut [GridPoint; MAX_GRID + 1],
+    points: &'a mut [GridPoint],
 ) -> &'a [GridPoint] {
     let n = grid.clamp(2, MAX_GRID);
     let step = TAU / n as f64;
