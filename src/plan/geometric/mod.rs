@@ -9,7 +9,8 @@
 //! - [`tangent`]: Algorithm 3.1, the common tangent and the windings;
 //! - [`close`]: configurations too close for the construction;
 //! - [`vertical`]: the path angle along the path (3D);
-//! - [`wind`]: the virtual target moving against the wind;
+//! - [`wind`]: the virtual target moving against the wind (and `memo`, the air legs its
+//!   retries reuse);
 //! - [`obstacle`]: clearance check and detour;
 //! - [`reach`]: the fail-fast test of trapped departures and arrivals;
 //! - [`timeline`]: evaluating and sampling a leg.
@@ -18,6 +19,7 @@
 //! travel-time matrix); both build the same leg.
 
 pub mod close;
+mod memo;
 pub mod obstacle;
 pub mod path;
 pub mod reach;
