@@ -62,17 +62,17 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Op
         Ok(slack)
     };
     let step_s = sample_step_s(options, leg);
-    let gamma_max = leg
-        .profile
+    let profile = leg.profile();
+    let gamma_max = profile
         .gamma0_rad
         .abs()
-        .max(leg.profile.plateau_rad.abs())
-        .max(leg.profile.gammaf_rad.abs());
+        .max(profile.plateau_rad.abs())
+        .max(profile.gammaf_rad.abs());
     let cos_gamma = gamma_max.cos();
     let wind = leg.wind_mps.norm();
     let mut hit = None;
     let mut end = None;
-    leg.for_each_cell(|cell| {
+    leg.for_each_cell(|cell, dt| {
         let n = 4.0 * (cell.tau_s / step_s).ceil().clamp(1.0, 1e7);
         let h = cell.tau_s / n;
         let v_end = cell.start[3] + cell.piece.accel_mps2 * cell.tau_s;
@@ -99,7 +99,7 @@ pub fn first_violation(problem: &LegProblem, leg: &Leg, options: &Options) -> Op
                 }
             }
         }
-        end = Some((*cell, cell.t0_s + leg.cell_time(cell, cell.tau_s)));
+        end = Some((*cell, cell.t0_s + dt));
         true
     });
     if hit.is_none() {
@@ -149,23 +149,42 @@ fn single_family(
         one.search.extra_windings = 1;
         one
     };
-    let mut calm: Vec<(f64, usize, Leg)> = (0..super::tangent::FAMILIES)
+    let calm: Vec<(usize, Leg, super::AirBase)> = (0..super::tangent::FAMILIES)
         .filter_map(|family| {
-            let (leg, _) =
-                super::air_leg(problem, &env, from, to, &to.position_m, &one(family), 0).ok()?;
-            Some((leg.duration_s(), family, leg))
+            let base =
+                super::air_base(problem, &env, from, to, &to.position_m, &one(family)).ok()?;
+            let (leg, _) = super::air_leg_from(problem, &env, from, &base, 0).ok()?;
+            Some((family, leg, base))
         })
         .collect();
-    calm.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    // Sorted by (duration, family) through indices: the legs and bases are large to move.
+    let mut order: Vec<(f64, usize, usize)> = calm
+        .iter()
+        .enumerate()
+        .map(|(k, (family, leg, _))| (leg.duration_s(), *family, k))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut best: Option<Leg> = None;
-    for (_, family, calm_leg) in calm {
-        // Only a leg faster than the best clear one so far is of use.
-        let budget = best
-            .as_ref()
-            .map_or(budget_s, |b| b.duration_s().min(budget_s));
-        let Ok(leg) =
-            super::wind::solve_from(problem, &env, from, to, &one(family), calm_leg, budget)
-        else {
+    for &(_, family, k) in &order {
+        let (_, calm_leg, base) = &calm[k];
+        // Only a leg faster than the best clear one so far is of use (and none slower than
+        // `budget_s` is kept): the budget is hard.
+        let budget = super::wind::Budget {
+            s: best
+                .as_ref()
+                .map_or(budget_s, |b| b.duration_s().min(budget_s)),
+            hard: true,
+        };
+        let Ok(leg) = super::wind::solve_from(
+            problem,
+            &env,
+            from,
+            to,
+            &one(family),
+            *calm_leg,
+            base,
+            budget,
+        ) else {
             continue;
         };
         let faster = best.as_ref().map_or(leg.duration_s() < budget_s, |b| {
@@ -186,19 +205,43 @@ fn trapped_ends(
     to: &Configuration,
     options: &Options,
 ) -> Option<usize> {
+    trapped_end(problem, from, End::Departure, options)
+        .or_else(|| trapped_end(problem, to, End::Arrival, options))
+}
+
+/// The fail-fast test of one end `c` of a leg of `problem` (its limits, obstacles and steady
+/// wind): the same for every leg from (or to) `c` in that wind, so the travel-time matrix runs
+/// it once per node ([`route_with_ends`]).
+pub fn trapped_end(
+    problem: &LegProblem,
+    c: &Configuration,
+    end: End,
+    options: &Options,
+) -> Option<usize> {
     let wind = super::wind::steady_wind(problem);
     let step = if options.sample_step_s > 0.0 {
         options.sample_step_s.max(1e-3)
     } else {
         Options::default().sample_step_s
     };
-    let obstacles = &problem.obstacles;
-    reach::trapped(from, End::Departure, problem.limits, obstacles, &wind, step)
-        .or_else(|| reach::trapped(to, End::Arrival, problem.limits, obstacles, &wind, step))
+    reach::trapped(c, end, problem.limits, problem.obstacles, &wind, step)
 }
 
 /// The leg of `problem`, with a detour around the first obstacle hit if needed.
 pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, GeometricError> {
+    route_with_ends(problem, options, || {
+        trapped_ends(problem, &problem.from, &problem.to, options)
+    })
+}
+
+/// [`route`] given the fail-fast test of the leg's ends (`trapped_end` of the start as a
+/// departure, or else of the target as an arrival), called only when the direct leg hits an
+/// obstacle.
+pub fn route_with_ends(
+    problem: &LegProblem,
+    options: &Options,
+    ends: impl FnOnce() -> Option<usize>,
+) -> Result<Route, GeometricError> {
     let (from, to) = (&problem.from, &problem.to);
     let direct = free_leg(problem, from, to, options, f64::INFINITY)?;
     let Some(first_hit) = first_violation(problem, &direct, options) else {
@@ -211,7 +254,7 @@ pub fn route(problem: &LegProblem, options: &Options) -> Result<Route, Geometric
         obstacle: problem.obstacles.items[i].name.clone(),
     };
     if options.fail_fast {
-        if let Some(i) = trapped_ends(problem, from, to, options) {
+        if let Some(i) = ends() {
             return Err(blocked(i));
         }
     }

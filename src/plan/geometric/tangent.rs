@@ -48,10 +48,17 @@ impl Default for Search {
         Search {
             all_turn_pairs: false,
             extra_windings: 1,
-            grid: 16,
+            grid: SMALL_GRID,
             family: None,
         }
     }
+}
+
+/// The winding (extra full turns of the final spiral) of the one family `search` asks for, if
+/// it asks for one (numbered as in [`best_leg`]).
+pub fn family_winding(search: &Search) -> Option<u32> {
+    let windings = search.extra_windings.min(1) + 1;
+    search.family.map(|f| (f % windings as usize) as u32)
 }
 
 /// The fastest spiral-tangent-spiral leg from `q0` to `qf`, or `None` when no combination has a
@@ -80,8 +87,18 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
     let wanted = |pair: usize, r1: usize, r2: usize, m: u32| {
         search.family.is_none_or(|f| f == index(pair, r1, r2, m))
     };
-    // One buffer for the grids of every initial spiral.
-    let mut grid_buf = [(0.0, (0.0, 0.0), (0.0, 0.0, 0.0)); MAX_GRID + 1];
+    // One buffer for the grids of every initial spiral (on the stack up to the default grid's
+    // size, the searches' usual one; else on the heap).
+    let n_grid = search.grid.clamp(2, MAX_GRID);
+    let empty: GridPoint = (0.0, (0.0, 0.0), (0.0, 0.0, 0.0));
+    let mut small = [empty; SMALL_GRID + 1];
+    let mut large = Vec::new();
+    let grid_buf: &mut [GridPoint] = if n_grid <= SMALL_GRID {
+        &mut small
+    } else {
+        large.resize(n_grid + 1, empty);
+        &mut large
+    };
     // Every winding 0 first: the extra full turn of winding 1 makes those legs slow, and a
     // good best leg lets the bounds below skip most of them.
     for m in 0..windings {
@@ -129,7 +146,7 @@ pub fn best_leg(env: &Envelope, q0: &State2, qf: &State2, search: &Search) -> Op
                     }
                     let points = match grid {
                         Some(points) => points,
-                        None => initial_grid(&si, sc0, d1, search.grid, &mut grid_buf),
+                        None => initial_grid(&si, sc0, d1, search.grid, grid_buf),
                     };
                     grid = Some(points);
                     combination(env, &tangent, points, &mut best);
@@ -220,7 +237,7 @@ impl Tangent<'_> {
         t1 + t2
     }
 
-    fn at(&self, theta: f64) -> (At, (f64, f64, f64), (f64, f64, f64)) {
+    fn at(&self, theta: f64) -> Eval {
         let (_, _, psi) = self.times(theta);
         self.at_sc(theta, psi.sin_cos())
     }
@@ -258,11 +275,14 @@ impl Tangent<'_> {
 /// Largest grid (intervals over theta).
 const MAX_GRID: usize = 64;
 
+/// The default grid (`Search::default().grid`): grids up to it need no allocation.
+const SMALL_GRID: usize = 16;
+
 /// One grid point of an initial spiral: theta, (sin, cos) of psi, and the free end (x, y, V).
 type GridPoint = (f64, (f64, f64), (f64, f64, f64));
 
 /// The initial spiral at `grid` + 1 angles evenly spaced over [0, 2 pi] (written into
-/// `points`, which is returned cut to them). psi advances by
+/// `points`, at least that long, which is returned cut to them). psi advances by
 /// `s1 * step` per point: (sin, cos) are rotated instead of recomputed (64 rotations drift by
 /// ~1e-14, and roots are refined with exact sines anyway).
 fn initial_grid<'a>(
@@ -270,7 +290,7 @@ fn initial_grid<'a>(
     chi0_sc: (f64, f64),
     s1: f64,
     grid: usize,
-    points: &'a mut [GridPoint; MAX_GRID + 1],
+    points: &'a mut [GridPoint],
 ) -> &'a [GridPoint] {
     let n = grid.clamp(2, MAX_GRID);
     let step = TAU / n as f64;
@@ -297,7 +317,7 @@ fn combination(
     let (mut prev_theta, sc, p1) = points[0];
     let first = tangent.at_p1(prev_theta, sc, p1);
     if first.cross == 0.0 {
-        finish(env, tangent, 0.0, best);
+        finish(env, tangent, 0.0, None, best);
     }
     // The tangent equation at the previous grid point, when evaluated.
     let mut prev = Some(first);
@@ -335,8 +355,8 @@ fn combination(
             // Only tangents flown forward are legs; a root whose ends both point backward
             // cannot be one.
             if cur.along >= 0.0 || before.along >= 0.0 {
-                let root = refine(tangent, prev_theta, before.cross, theta, cur.cross);
-                finish(env, tangent, root, best);
+                let (root, at) = refine(tangent, prev_theta, before.cross, theta, cur.cross);
+                finish(env, tangent, root, at, best);
             }
         }
         (prev, prev_phi, prev_theta) = (Some(cur), cur.phi, theta);
@@ -349,9 +369,11 @@ fn combination(
 /// tangent's heading as theta changes (dP1/dtheta = V1 (cos psi, sin psi) / |w1|, and P2 the
 /// same with V2 / |w2|), so only the rotation of the heading changes `cross`:
 /// `d cross / d theta = -s1 along` (derived from the definitions in the module header).
-fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f64 {
+/// Also returns the tangent equation at the root when it was the last point evaluated (the
+/// leg is built from it).
+fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> (f64, Option<Eval>) {
     if fb == 0.0 || fb.abs() < 1e-10 {
-        return b;
+        return (b, None);
     }
     // The first point: regula falsi.
     let mut x = b - fb * (b - a) / (fb - fa);
@@ -359,9 +381,10 @@ fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f6
         if !(x.is_finite() && x > a.min(b) && x < a.max(b)) {
             x = 0.5 * (a + b);
         }
-        let f = tangent.at(x).0;
+        let eval = tangent.at(x);
+        let f = eval.0;
         if f.cross == 0.0 || f.cross.abs() < 1e-10 {
-            return x;
+            return (x, Some(eval));
         }
         if f.cross * fa < 0.0 {
             b = x;
@@ -369,16 +392,26 @@ fn refine(tangent: &Tangent, mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f6
             (a, fa) = (x, f.cross);
         }
         if (b - a).abs() <= 1e-15 * (1.0 + b.abs()) {
-            return x;
+            return (x, Some(eval));
         }
         x -= f.cross / (-tangent.s1() * f.along);
     }
-    x
+    (x, None)
 }
 
-/// Builds the leg of a tangent root and keeps it if it is the fastest so far.
-fn finish(env: &Envelope, tangent: &Tangent, theta: f64, best: &mut Option<(f64, Path2)>) {
-    let (at, p1, p2) = tangent.at(theta);
+/// [`Tangent::at`]: the tangent equation and both free ends.
+type Eval = (At, (f64, f64, f64), (f64, f64, f64));
+
+/// Builds the leg of a tangent root (`eval`: `tangent.at(theta)` if known) and keeps it if it
+/// is the fastest so far.
+fn finish(
+    env: &Envelope,
+    tangent: &Tangent,
+    theta: f64,
+    eval: Option<Eval>,
+    best: &mut Option<(f64, Path2)>,
+) {
+    let (at, p1, p2) = eval.unwrap_or_else(|| tangent.at(theta));
     // A root of cross with a (slightly) negative along is a zero-length tangent up to rounding.
     if at.along < -1e-9 {
         return;

@@ -10,8 +10,9 @@
 //! collocation planner and the supervision's re-planning. On a planar mission the vertical wind
 //! is ignored (the altitude is held).
 
+use super::memo::Memo;
 use super::timeline::Leg;
-use super::{air_leg, Envelope, GeometricError, Options};
+use super::{air_base, air_leg, air_leg_from, AirBase, Envelope, GeometricError, Options};
 use crate::ir::Configuration;
 use crate::plan::LegProblem;
 use nalgebra::Vector3;
@@ -40,12 +41,29 @@ pub fn solve(
     if !speed.is_finite() || speed >= env.speed_max_mps {
         return Err(GeometricError::WindTooStrong { wind_mps: speed });
     }
-    let (leg, _) = air_leg(problem, env, from, to, &to.position_m, options, 0)?;
-    solve_from(problem, env, from, to, options, leg, budget_s)
+    let base = air_base(problem, env, from, to, &to.position_m, options)?;
+    let (leg, _) = air_leg_from(problem, env, from, &base, 0)?;
+    let budget = Budget {
+        s: budget_s,
+        hard: false,
+    };
+    solve_from(problem, env, from, to, options, leg, &base, budget)
 }
 
-/// [`solve`] given the calm-air leg `leg` (the air leg to the real target, from `air_leg`
-/// with the same options).
+/// A bound on the legs a search can use: one slower than `s` seconds may be refused (and is
+/// never returned by [`solve_from`] when `hard`: then a retry with more circles is not even
+/// tried when a lower bound of its legs is beyond `s`, and the error is the last one tried).
+/// `free_leg`'s budget is soft: its caller goes on searching when a slow leg it gets violates
+/// the clearance, so the same slow leg must come back.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Budget {
+    pub s: f64,
+    pub hard: bool,
+}
+
+/// [`solve`] given the calm-air leg `leg` and its base (the air leg to the real target, from
+/// `air_base` and `air_leg_from` with the same options).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_from(
     problem: &LegProblem,
     env: &Envelope,
@@ -53,8 +71,10 @@ pub(crate) fn solve_from(
     to: &Configuration,
     options: &Options,
     leg: Leg,
-    budget_s: f64,
+    base: &AirBase,
+    budget: Budget,
 ) -> Result<Leg, GeometricError> {
+    let budget_s = budget.s;
     let w = steady_wind(problem);
     let speed = w.norm();
     if !speed.is_finite() || speed >= env.speed_max_mps {
@@ -66,9 +86,14 @@ pub(crate) fn solve_from(
     let mut last = GeometricError::WindNoConvergence {
         residual_m: f64::INFINITY,
     };
+    let mut memo = Memo::new();
+    memo.seed(&to.position_m, *base, leg);
     // A climb lengthened by full circles jumps by a circle's duration when their number
     // changes: if the arrival time sits on such a jump, fly one more circle throughout.
     for min_circles in 0..4 {
+        if budget.hard && legs_bound_s(env, from, to, options, speed, min_circles) > budget_s {
+            break;
+        }
         match arrival(
             problem,
             env,
@@ -80,6 +105,7 @@ pub(crate) fn solve_from(
             (min_circles == 0).then_some(&leg),
             min_circles,
             budget_s,
+            &mut memo,
         ) {
             Ok(mut leg) => {
                 leg.wind_mps = w;
@@ -114,6 +140,7 @@ pub(crate) fn solve_from(
                 Some(&calm),
                 0,
                 budget_s,
+                &mut Memo::new(),
             ) {
                 leg.wind_mps = w;
                 if best
@@ -129,6 +156,41 @@ pub(crate) fn solve_from(
         }
     }
     Err(last)
+}
+
+/// A lower bound (s) of every leg with at least `circles` full circles from `from` to `to` in
+/// a wind of `wind_mps` (derived): its planar time `P = P_c + P_o` holds the circles' `P_c >=
+/// C = 2 pi circles / w+`, which bring the air track back where they started, and the rest,
+/// flown at most at `V_max`; the ground displacement `d` (horizontal) is the air one plus `W T`,
+/// so `d <= V_max P_o + |W| T`, and the duration `T >= P` (the path angle only slows the
+/// planar time down), hence `T >= (C V_max + d) / (V_max + |W|)`. A family of winding 1
+/// (`options.search.family`) also turns a full final turn, `P_o >= 2 pi / max |w|` (in the
+/// too-close fallback too: both halves are of the family), so `T >= C + 2 pi / max |w|`.
+/// 1e-5 m of the distance is left for the construction's own miss (1e-10 m against the wind,
+/// the tangent's 1e-10 m) and 1e-9 relative for the rounding of the durations (1e-15), so the
+/// bound holds for the computed ones.
+fn legs_bound_s(
+    env: &Envelope,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+    wind_mps: f64,
+    circles: u32,
+) -> f64 {
+    let loops_s = std::f64::consts::TAU * f64::from(circles) / env.turn_left_radps;
+    let d_m = (to.position_m - from.position_m).xy().norm();
+    let v = env.speed_max_mps;
+    let reach = (loops_s * v + d_m - 1e-5) / (v + wind_mps);
+    let turn_s = match super::tangent::family_winding(&options.search) {
+        Some(m) if m > 0 => std::f64::consts::TAU / env.turn_left_radps.max(-env.turn_right_radps),
+        _ => 0.0,
+    };
+    let bound = reach.max(loops_s + turn_s) * (1.0 - 1e-9) - 1e-9;
+    if bound.is_finite() {
+        bound
+    } else {
+        0.0
+    }
 }
 
 /// The root of `g(T) = duration(air leg to p_f - W T) - T` (none beyond `budget_s`), bracketed from `g(0) > 0` by
@@ -147,19 +209,17 @@ fn arrival(
     leg_0: Option<&Leg>,
     min_circles: u32,
     budget_s: f64,
+    memo: &mut Memo,
 ) -> Result<Leg, GeometricError> {
     let speed = w.norm();
-    let leg_at = |t: f64| {
-        air_leg(
-            problem,
-            env,
-            from,
-            to,
-            &(to.position_m - w * t),
-            options,
+    let mut leg_at = |t: f64| {
+        let to_m = to.position_m - w * t;
+        memo.leg(
+            &to_m,
             min_circles,
+            || air_base(problem, env, from, to, &to_m, options),
+            |base, k| air_leg_from(problem, env, from, base, k).map(|(leg, _)| leg),
         )
-        .map(|(leg, _)| leg)
     };
     let g = |leg: &Leg, t: f64| leg.duration_s() - t;
     // A search that already has a leg of `budget_s` stops as soon as the bracket is beyond it:
@@ -223,4 +283,161 @@ fn arrival(
     Err(GeometricError::WindNoConvergence {
         residual_m: speed * fa.abs().min(fb.abs()),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::{Interval, Limits, Obstacles, VerticalLimits};
+    use crate::plan::geometric::tangent::{Search, FAMILIES};
+    use crate::testing::Rng;
+    use crate::wind::WindField;
+
+    /// Steep climbs on short legs (so that circles are needed) in 1.5 m/s of wind.
+    fn limits() -> Limits {
+        Limits {
+            speed_mps: Interval { min: 0.2, max: 4.0 },
+            vertical: Some(VerticalLimits {
+                path_angle_rad: Interval {
+                    min: -0.35,
+                    max: 0.35,
+                },
+                climb_rate_radps: Interval {
+                    min: -0.26,
+                    max: 0.26,
+                },
+            }),
+            turn_rate_radps: Interval {
+                min: -0.6,
+                max: 0.5,
+            },
+            accel_mps2: Interval {
+                min: -1.25,
+                max: 1.0,
+            },
+            span: Default::default(),
+        }
+    }
+
+    fn config(rng: &mut Rng, spread_m: f64) -> Configuration {
+        Configuration {
+            position_m: Vector3::new(
+                spread_m * rng.uniform(),
+                spread_m * rng.uniform(),
+                20.0 * rng.uniform(),
+            ),
+            path_angle_rad: 0.3 * (rng.uniform() - 0.5),
+            heading_rad: std::f64::consts::TAU * rng.uniform(),
+            speed_mps: 0.5 + 3.0 * rng.uniform(),
+        }
+    }
+
+    /// Every arrival with `k` extra circles, for the default search and a few single families
+    /// (of windings 0 and 1), on random pairs, computed with a fresh memo and with one memo
+    /// shared by the retries (which must agree); `check(problem, k, options, leg)` sees each.
+    fn arrivals(
+        seed: u64,
+        check: impl Fn(&LegProblem, u32, &Options, &Result<Leg, GeometricError>),
+    ) {
+        let limits = limits();
+        let obstacles = Obstacles {
+            clearance_m: 0.0,
+            items: Vec::new(),
+        };
+        let field = WindField::constant(Vector3::new(1.2, -0.9, 0.0));
+        let mut rng = Rng(seed);
+        let env = Envelope::from_limits(&limits).unwrap_or_else(|e| panic!("{e}"));
+        for _ in 0..12 {
+            let (from, to) = (config(&mut rng, 40.0), config(&mut rng, 40.0));
+            let problem = LegProblem {
+                from,
+                to,
+                limits: &limits,
+                wind: &field,
+                start_s: 0.0,
+                obstacles: &obstacles,
+            };
+            let w = steady_wind(&problem);
+            for family in [None, Some(1), Some(FAMILIES - 1), Some(FAMILIES / 2)] {
+                let options = Options {
+                    search: Search {
+                        family,
+                        all_turn_pairs: family.is_some(),
+                        ..Search::default()
+                    },
+                    ..Options::default()
+                };
+                let Ok((calm, _)) =
+                    air_leg(&problem, &env, &from, &to, &to.position_m, &options, 0)
+                else {
+                    continue;
+                };
+                let mut shared = Memo::new();
+                for k in 0..4 {
+                    let run = |memo: &mut Memo| {
+                        let leg_0 = (k == 0).then_some(&calm);
+                        let calm_s = calm.duration_s();
+                        arrival(
+                            &problem,
+                            &env,
+                            &from,
+                            &to,
+                            &options,
+                            w,
+                            calm_s,
+                            leg_0,
+                            k,
+                            f64::INFINITY,
+                            memo,
+                        )
+                    };
+                    let fresh = run(&mut Memo::new());
+                    assert_eq!(run(&mut shared), fresh, "the memo changed a leg");
+                    check(&problem, k, &options, &fresh);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_memo_shared_by_the_retries_gives_the_legs_computed_afresh() {
+        let circles = std::cell::Cell::new(0);
+        arrivals(0x3e30, |_, k, _, leg| {
+            if k > 0 && leg.is_ok() {
+                circles.set(circles.get() + 1);
+            }
+        });
+        assert!(circles.get() > 10, "{} retries with circles", circles.get());
+    }
+
+    #[test]
+    fn no_leg_beats_the_lower_bound_of_its_circles_and_windings() {
+        let count = std::cell::Cell::new(0usize);
+        let winding_1 = std::cell::Cell::new(0usize);
+        arrivals(0x3e31, |problem, k, options, leg| {
+            let Ok(leg) = leg else {
+                return;
+            };
+            let env = Envelope::from_limits(problem.limits).unwrap_or_else(|e| panic!("{e}"));
+            let wind = steady_wind(problem).norm();
+            let bound = legs_bound_s(&env, &problem.from, &problem.to, options, wind, k);
+            // The bound keeps its own margins for the rounding: no tolerance here.
+            assert!(
+                leg.duration_s() >= bound,
+                "{} s below its bound {bound} s (k = {k}, {:?})",
+                leg.duration_s(),
+                options.search.family
+            );
+            count.set(count.get() + 1);
+            if super::super::tangent::family_winding(&options.search) == Some(1) {
+                winding_1.set(winding_1.get() + 1);
+            }
+        });
+        assert!(count.get() > 100, "{} legs", count.get());
+        assert!(
+            winding_1.get() > 10,
+            "{} legs of winding 1",
+            winding_1.get()
+        );
+    }
 }
