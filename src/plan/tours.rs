@@ -36,10 +36,11 @@ use std::collections::BTreeMap;
 /// Genetic iterations of each routing search, at most (deterministic for a seed).
 pub const ROUTING_ITERATIONS: u64 = 5_000;
 
-/// A routing search stops after this many iterations without a better solution (on the
-/// 50-point generated mission the last improvement comes at iteration 700-2200 depending on
-/// the seed, and is within 0.2 % of what it improves on).
-pub const ROUTING_STALL: u64 = 1_500;
+/// A routing search stops after this many iterations without a better solution. On the
+/// bridge the best tours come from the initial population; on the generated 50-point mission
+/// (fast legs, seeds 1-7, two searches each) five seeds reach the tours they reach with 1,500
+/// and two are 0.01 % longer (1569.05 s against 1568.89 s), for 0.7 s less routing.
+pub const ROUTING_STALL: u64 = 700;
 
 /// The second search's seed is the mission's seed with these bits flipped.
 const SECOND_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
@@ -67,9 +68,15 @@ pub fn inspection_tours(
         report(Stage::Routing, round - 1, MAX_ROUNDS);
         let routes = route_points(mission, nodes, &travel)?;
         let total: usize = routes.iter().map(|r| r.len() + 1).sum();
-        let tours = fly_tours(mission, nodes, wind, &routes, &mut cache, &|done| {
-            report(Stage::Legs, done, total)
-        })?;
+        let tours = fly_tours(
+            mission,
+            nodes,
+            wind,
+            &routes,
+            &travel,
+            &mut cache,
+            &|done| report(Stage::Legs, done, total),
+        )?;
         // The endurance holds up to rounding of sums of ~1e3 s terms.
         let Some(over) = tours
             .iter()
@@ -195,6 +202,7 @@ fn fly_tours(
     nodes: &[PlanNode],
     wind: &WindField,
     routes: &[Vec<usize>],
+    travel: &[Vec<Option<f64>>],
     cache: &mut Legs,
     legs_done: &dyn Fn(usize),
 ) -> Result<Vec<Tour>, PlanError> {
@@ -228,9 +236,16 @@ fn fly_tours(
             .collect();
         todo.sort_unstable();
         todo.dedup();
+        // Longest first, handed out one at a time (`par_bridge` pulls from the iterator in
+        // order): the greedy longest-processing-time schedule, so that a long leg (the ones
+        // whose grid is refined cost the most) does not start last and end alone. The result
+        // is a map: the order does not matter to it.
+        let estimate = |&(from, to): &(usize, usize)| travel[from][to].unwrap_or(f64::INFINITY);
+        todo.sort_by(|a, b| estimate(b).total_cmp(&estimate(a)).then(a.cmp(b)));
         let solved: Vec<_> = todo
-            .par_iter()
-            .map(|&(from, to)| ((from, to), timeless_leg(from, to)))
+            .into_iter()
+            .par_bridge()
+            .map(|(from, to)| ((from, to), timeless_leg(from, to)))
             .collect();
         cache.extend(solved);
     }
