@@ -510,7 +510,7 @@ fn optimal_leg(
     mission: &Mission,
     guess: Option<&Trajectory>,
 ) -> Result<Trajectory, CollocationError> {
-    let options = collocation::Options::from_planner(&mission.planner);
+    let options = collocation::Options::for_mission(mission);
     collocation::solve_refined(problem, &options, guess, MAX_REFINEMENTS).map(|s| s.trajectory)
 }
 

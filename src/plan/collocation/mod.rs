@@ -98,14 +98,21 @@ impl Default for Options {
 }
 
 impl Options {
-    /// The mission's planner settings (N), the rest by default.
-    pub fn from_planner(planner: &crate::ir::Planner) -> Self {
+    /// The mission's settings: N from its `planner`; the re-integration tolerance a fifth of
+    /// its supervision's spatial re-planning threshold `position_tolerance` (as the default's
+    /// 0.1 m is of `missions/updated-planning.mission`'s 0.5 m): a plan is trusted to what the
+    /// tracking loop corrects well before an anticipated update; the rest by default.
+    pub fn for_mission(mission: &crate::ir::Mission) -> Self {
         Options {
-            intervals: planner.intervals as usize,
+            intervals: mission.planner.intervals as usize,
+            reintegration_tol_m: mission.supervision.position_tolerance_m / RETRUST_FRACTION,
             ..Options::default()
         }
     }
 }
+
+/// The re-integration tolerance is the supervision's position tolerance divided by this.
+const RETRUST_FRACTION: f64 = 5.0;
 
 /// A minimum-time leg.
 #[derive(Debug, Clone, PartialEq)]

@@ -123,7 +123,7 @@ fn s1_case(wind: Option<f64>, windings: u32) -> Solution {
     let p = leg(&m, &m.limits, &w, &m.obstacles);
     let o = Options {
         windings,
-        ..Options::from_planner(&m.planner)
+        ..Options::for_mission(&m)
     };
     match solve(&p, &o, None) {
         Ok(s) => {
@@ -479,7 +479,7 @@ fn a_stalled_winding_stops_before_the_iteration_budget() {
         start_s: 0.0,
         obstacles: &m.obstacles,
     };
-    let o = Options::from_planner(&m.planner);
+    let o = Options::for_mission(&m);
     match solve(&p, &o, crate::plan::geometric::plan(&p).ok().as_ref()) {
         Ok(s) => {
             assert!(
@@ -520,4 +520,16 @@ fn a_stuck_program_stops_after_a_few_rejections_at_the_cap() {
         "{} iterations",
         s.total_iterations
     );
+}
+
+/// A mission's plan is trusted to a fifth of its spatial re-planning threshold: 0.1 m for S1
+/// (0.5 m, the default's figure), 0.3 m for the bridge (1.5 m); N is the planner's.
+#[test]
+fn the_reintegration_tolerance_is_a_fifth_of_the_position_tolerance() {
+    let s1 = Options::for_mission(&s1());
+    assert!((s1.reintegration_tol_m - Options::default().reintegration_tol_m).abs() < 1e-12);
+    let bridge = mission(include_str!("../../../missions/bridge-inspection.mission"));
+    let o = Options::for_mission(&bridge);
+    assert!((o.reintegration_tol_m - 0.3).abs() < 1e-12);
+    assert_eq!(o.intervals, 60);
 }
