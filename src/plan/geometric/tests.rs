@@ -32,7 +32,7 @@ fn planar_limits(turn_deg_s: f64) -> Limits {
 }
 
 /// Thesis Tables 3.7/3.8 (the peer's S1).
-fn s1_limits() -> Limits {
+pub(super) fn s1_limits() -> Limits {
     Limits {
         speed_mps: Interval { min: 0.1, max: 4.0 },
         vertical: Some(VerticalLimits {

@@ -288,25 +288,16 @@ fn arrival(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ir::{Interval, Limits, Obstacles, VerticalLimits};
+    use crate::ir::{Interval, Limits, Obstacles};
     use crate::plan::geometric::tangent::{Search, FAMILIES};
     use crate::testing::Rng;
     use crate::wind::WindField;
 
-    /// Steep climbs on short legs (so that circles are needed) in 1.5 m/s of wind.
+    /// Steep climbs on short legs (so that circles are needed) in 1.5 m/s of wind: S1's
+    /// vertical limits, asymmetric turn rates and acceleration.
     fn limits() -> Limits {
         Limits {
             speed_mps: Interval { min: 0.2, max: 4.0 },
-            vertical: Some(VerticalLimits {
-                path_angle_rad: Interval {
-                    min: -0.35,
-                    max: 0.35,
-                },
-                climb_rate_radps: Interval {
-                    min: -0.26,
-                    max: 0.26,
-                },
-            }),
             turn_rate_radps: Interval {
                 min: -0.6,
                 max: 0.5,
@@ -315,7 +306,7 @@ mod tests {
                 min: -1.25,
                 max: 1.0,
             },
-            span: Default::default(),
+            ..crate::plan::geometric::tests::s1_limits()
         }
     }
 
