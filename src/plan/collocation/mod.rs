@@ -199,31 +199,6 @@ pub fn solve(
     solve_collecting(problem, options, initial_guess, &Mutex::new(Vec::new()))
 }
 
-/// The model of `problem`'s legs: planar when both ends are level at one altitude.
-fn model_of(problem: &LegProblem) -> Model {
-    if problem.is_planar() {
-        Model::Planar
-    } else {
-        Model::Spatial
-    }
-}
-
-/// The target heading's representative nearest the initial heading, rad.
-fn base_heading(problem: &LegProblem) -> f64 {
-    let chi0 = problem.from.heading_rad;
-    chi0 + crate::control::rclf::wrap_angle(problem.to.heading_rad - chi0)
-}
-
-/// Switching times of the forecast after the leg's start, relative to it, s.
-fn breaks_of(problem: &LegProblem) -> Vec<f64> {
-    problem
-        .wind
-        .switching_times()
-        .map(|t| t - problem.start_s)
-        .filter(|t| *t > 0.0)
-        .collect()
-}
-
 /// [`solve`], keeping in `missed` every fine solution that missed the re-integration.
 fn solve_collecting(
     problem: &LegProblem,
@@ -232,9 +207,8 @@ fn solve_collecting(
     missed: &Mutex<Vec<search::Missed>>,
 ) -> Result<Solution, CollocationError> {
     validate(problem, options)?;
-    let model = model_of(problem);
-    let chi0 = problem.from.heading_rad;
-    let base = base_heading(problem);
+    let leg = search::Leg::new(problem, options, initial_guess, missed);
+    let (chi0, base) = (problem.from.heading_rad, leg.base);
     let w = options.windings.min(16) as i32;
     // Each winding with the time its turn alone takes at the largest turn rate: tried from
     // the shortest, skipped once that bound exceeds the best duration found.
@@ -259,7 +233,7 @@ fn solve_collecting(
         .collect();
     windings.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.abs().cmp(&b.1.abs())));
     let lower = lower_bound_s(problem);
-    let breaks = breaks_of(problem);
+    let breaks = &leg.breaks;
     let mut total_iterations = 0;
     let mut last_error = None;
     for hyp in 0..=breaks.len() {
@@ -269,15 +243,6 @@ fn solve_collecting(
         if hyp > options.intervals.saturating_sub(1) {
             break;
         }
-        let leg = search::Leg {
-            problem,
-            options,
-            model,
-            base,
-            breaks: &breaks,
-            guess: initial_guess,
-            missed,
-        };
         let (results, spent) = leg.hypothesis(hyp, &windings);
         total_iterations += spent;
         if let Some(mut s) = pick(results, &mut total_iterations, &mut last_error) {
@@ -381,7 +346,7 @@ fn validate(problem: &LegProblem, options: &Options) -> Result<(), CollocationEr
 fn finish(
     problem: &LegProblem,
     nlp: &Nlp,
-    out: Outcome,
+    out: &Outcome,
     winding: i32,
     options: &Options,
 ) -> Result<Solution, CollocationError> {

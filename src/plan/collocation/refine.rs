@@ -8,9 +8,7 @@
 //! searched from the caller's starting point, as [`super::solve`] does.
 
 use super::search::{Leg, Missed, Results, WARM_RHO0};
-use super::{
-    base_heading, breaks_of, model_of, pick, solve_collecting, CollocationError, Options, Solution,
-};
+use super::{pick, solve_collecting, CollocationError, Options, Solution};
 use crate::plan::trajectory::{LegProblem, Trajectory};
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -60,16 +58,7 @@ fn from_missed(
     starts: &[Missed],
     missed: &Mutex<Vec<Missed>>,
 ) -> Result<Solution, CollocationError> {
-    let breaks = breaks_of(problem);
-    let leg = Leg {
-        problem,
-        options,
-        model: model_of(problem),
-        base: base_heading(problem),
-        breaks: &breaks,
-        guess,
-        missed,
-    };
+    let leg = Leg::new(problem, options, guess, missed);
     let mut hypotheses: Vec<usize> = starts.iter().map(|s| s.0).collect();
     hypotheses.dedup();
     let mut iterations = 0;

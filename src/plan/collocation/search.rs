@@ -58,7 +58,7 @@ pub(super) struct Leg<'a> {
     /// The target heading's representative nearest the initial heading, rad.
     pub base: f64,
     /// Switching times of the forecast after the leg's start, relative to it, s.
-    pub breaks: &'a [f64],
+    pub breaks: Vec<f64>,
     pub guess: Option<&'a Trajectory>,
     /// Every fine solution that missed the re-integration tolerance: `(hypothesis, winding,
     /// samples)`, the start of the next finer grid (`super::solve_refined`).
@@ -75,14 +75,47 @@ type Coarse = (f64, Trajectory);
 /// winding tried, in a fixed order (the choice among them does not depend on it).
 pub(super) type Results = Vec<(i32, usize, Result<Solution, CollocationError>)>;
 
-impl Leg<'_> {
+impl<'a> Leg<'a> {
+    /// What every winding and grid of `problem` shares: its model (planar when both ends are
+    /// level at one altitude), the target heading's representative nearest the initial one,
+    /// and the forecast's switching times during the leg.
+    pub(super) fn new(
+        problem: &'a LegProblem<'a>,
+        options: &'a Options,
+        guess: Option<&'a Trajectory>,
+        missed: &'a Mutex<Vec<Missed>>,
+    ) -> Self {
+        let model = if problem.is_planar() {
+            Model::Planar
+        } else {
+            Model::Spatial
+        };
+        let chi0 = problem.from.heading_rad;
+        let base = chi0 + crate::control::rclf::wrap_angle(problem.to.heading_rad - chi0);
+        let breaks = problem
+            .wind
+            .switching_times()
+            .map(|t| t - problem.start_s)
+            .filter(|t| *t > 0.0)
+            .collect();
+        Leg {
+            problem,
+            options,
+            model,
+            base,
+            breaks,
+            guess,
+            missed,
+        }
+    }
+
     fn program(&self, hyp: usize, intervals: usize, k: i32) -> (Nlp<'_>, f64) {
         let chi_f = self.base + TAU * f64::from(k);
         let o = Options {
             intervals,
             ..*self.options
         };
-        let phases = phases(self.problem, self.breaks, hyp, intervals);
+        let phases = phases(self.problem, &self.breaks, hyp, intervals);
         (build(self.problem, &o, self.model, phases, chi_f), chi_f)
     }
 
@@ -143,14 +176,13 @@ impl Leg<'_> {
         };
         match self.run(&nlp, chi_f, start, &s) {
             Ok(out) => {
-                let (iterations, z) = (out.iterations, out.z.clone());
-                let r = finish(self.problem, &nlp, out, k, self.options);
+                let r = finish(self.problem, &nlp, &out, k, self.options);
                 if let Err(CollocationError::Reintegration { .. }) = r {
                     if let Ok(mut m) = self.missed.lock() {
-                        m.push((hyp, k, trajectory_of(&nlp, &z)));
+                        m.push((hyp, k, trajectory_of(&nlp, &out.z)));
                     }
                 }
-                (iterations, r)
+                (out.iterations, r)
             }
             Err(f) => failure(f, hyp, k),
         }
