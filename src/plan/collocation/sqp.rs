@@ -510,12 +510,11 @@ impl Nlp<'_> {
                     // penalty (S1 in the piecewise wind, winding 0: 90 such iterations).
                     if rho >= RHO_MAX {
                         stuck += 1;
-                    }
-                    if rho >= RHO_MAX
-                        && (stuck >= STUCK_LIMIT
-                            || (mu <= mu_before && y == step.y_defects && nu == step.y_clearance))
-                    {
-                        break;
+                        let unchanged =
+                            mu <= mu_before && y == step.y_defects && nu == step.y_clearance;
+                        if unchanged || stuck >= STUCK_LIMIT {
+                            break;
+                        }
                     }
                     // The multipliers still carry the curvature the next QP needs.
                     y = step.y_defects;
