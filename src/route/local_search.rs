@@ -721,6 +721,13 @@ pub(crate) mod tests {
         Instance::new(m, service).unwrap()
     }
 
+    /// Clients 1..=n shuffled and cut into tours of `per_tour`.
+    pub(crate) fn random_tours(rng: &mut Rng, n: usize, per_tour: usize) -> Vec<Vec<usize>> {
+        let mut tour: Vec<usize> = (1..=n).collect();
+        rng.shuffle(&mut tour);
+        tour.chunks(per_tour).map(<[usize]>::to_vec).collect()
+    }
+
     pub(crate) fn penalised(inst: &Instance, p: &Penalties, routes: &[Vec<usize>]) -> f64 {
         routes
             .iter()
@@ -741,9 +748,7 @@ pub(crate) mod tests {
             let mut p = Penalties::initial(&inst);
             p.duration_weight = 10.0;
             let mut rng = Rng::new(seed);
-            let mut tour: Vec<usize> = (1..=40).collect();
-            rng.shuffle(&mut tour);
-            let start: Vec<Vec<usize>> = tour.chunks(8).map(<[usize]>::to_vec).collect();
+            let start = random_tours(&mut rng, 40, 8);
             let before = penalised(&inst, &p, &start);
             let mut ls = LocalSearch::new(&inst, neighbours(&inst, 10));
             let out = ls.run(&start, 8, p, &mut rng);

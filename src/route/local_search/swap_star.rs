@@ -248,7 +248,7 @@ impl LocalSearch<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::{asymmetric, penalised};
+    use super::super::tests::{asymmetric, penalised, random_tours};
     use super::super::{neighbours, Penalties};
     use super::*;
     use crate::route::rng::Rng;
@@ -264,9 +264,7 @@ mod tests {
             let mut p = Penalties::initial(&inst);
             p.duration_weight = 5.0;
             let mut rng = Rng::new(seed);
-            let mut tour: Vec<usize> = (1..=30).collect();
-            rng.shuffle(&mut tour);
-            let start: Vec<Vec<usize>> = tour.chunks(6).map(<[usize]>::to_vec).collect();
+            let start = random_tours(&mut rng, 30, 6);
             let mut ls = LocalSearch::new(&inst, neighbours(&inst, 10));
             ls.penalties = p;
             ls.load(&start, 5);
