@@ -14,6 +14,7 @@
 //! trajectory. Method and choices: `docs/planning.md`,
 //! "Direct collocation".
 
+mod active_set;
 mod dynamics;
 mod guess;
 mod obstacles;
@@ -303,6 +304,7 @@ fn settings(o: &Options) -> sqp::Settings {
         tol_kkt: o.tol_kkt,
         tol_step: o.tol_step,
         rho0: 1.0,
+        abandon_above_s: f64::INFINITY,
     }
 }
 

@@ -13,6 +13,7 @@
 //! zero-dropping off); q too, since the elastic penalty `mu` changes between
 //! iterations.
 
+use super::active_set::ActiveSet;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
@@ -46,6 +47,11 @@ impl Pattern {
             csc: CscMatrix::new(m, n, colptr, rowval, vec![0.0; nnz]),
             slot,
         }
+    }
+
+    /// Position in `csc.nzval` of each triplet, in the order given.
+    pub(crate) fn slot(&self) -> &[usize] {
+        &self.slot
     }
 
     /// Writes the values, given in the triplet order.
@@ -86,6 +92,8 @@ pub(crate) struct Subproblem {
     pub b: Vec<f64>,
     rows: Rows,
     solver: Option<DefaultSolver<f64>>,
+    /// The saddle-point solver on the last QP's active set (`active_set`), tried first.
+    active: Option<ActiveSet>,
 }
 
 fn settings() -> DefaultSettings<f64> {
@@ -118,6 +126,7 @@ impl Subproblem {
             b: vec![0.0; m],
             rows,
             solver: None,
+            active: None,
         }
     }
 
@@ -132,6 +141,11 @@ impl Subproblem {
     /// Solves with the current P, q, A and b (q carries the elastic penalty, which the SQP
     /// raises).
     pub(crate) fn solve(&mut self) -> Result<Step, QpFailure> {
+        if let Some(set) = self.active.as_mut() {
+            if let Some(sol) = set.solve(&self.p.csc, &self.a.csc, &self.q, &self.b) {
+                return Ok(self.step(sol.x, &sol.z));
+            }
+        }
         let updated = match self.solver.as_mut() {
             Some(s) => s
                 .update_P(&self.p.csc.nzval)
@@ -171,12 +185,24 @@ impl Subproblem {
             }
             _ => return Err(QpFailure::Numerical),
         }
+        let n_eq = self.rows.defects + self.rows.fixed;
+        let guess: Vec<bool> = (n_eq..sol.z.len()).map(|i| sol.z[i] > sol.s[i]).collect();
+        let (x, z) = (sol.x.clone(), sol.z.clone());
+        match self.active.as_mut() {
+            Some(set) => set.active = guess,
+            None => self.active = ActiveSet::new(&self.p.csc, &self.a.csc, n_eq, guess),
+        }
+        Ok(self.step(x, &z))
+    }
+
+    /// The step and the defect and clearance multipliers of a QP solution `(x, z)`.
+    fn step(&self, x: Vec<f64>, z: &[f64]) -> Step {
         let r = self.rows;
         let c0 = r.defects + r.fixed;
-        Ok(Step {
-            p: sol.x.clone(),
-            y_defects: sol.z[..r.defects].to_vec(),
-            y_clearance: sol.z[c0..c0 + r.clearance].to_vec(),
-        })
+        Step {
+            p: x,
+            y_defects: z[..r.defects].to_vec(),
+            y_clearance: z[c0..c0 + r.clearance].to_vec(),
+        }
     }
 }

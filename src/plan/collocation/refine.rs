@@ -67,9 +67,9 @@ fn from_missed(
         let results: Results = starts
             .par_iter()
             .filter(|s| s.0 == hyp)
-            .map(|(h, k, samples)| {
-                let (it, r) = leg.fine(*h, *k, Some(samples), WARM_RHO0);
-                (*k, it, r)
+            .filter_map(|(h, k, samples)| {
+                let (it, r) = leg.fine(*h, *k, Some(samples), WARM_RHO0, f64::INFINITY);
+                r.map(|r| (*k, it, r))
             })
             .collect();
         if let Some(mut s) = pick(results, &mut iterations, &mut last_error) {

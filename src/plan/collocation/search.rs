@@ -37,6 +37,9 @@ const COARSE_DIVISOR: usize = 4;
 const MIN_COARSE_INTERVALS: usize = 10;
 /// Windings whose coarse duration is within this fraction of the best are refined.
 const SCREEN_MARGIN: f64 = 0.05;
+/// A winding refined after the best coarse one is abandoned once nearly converged above the
+/// latter's fine duration by this fraction (`sqp::NEARLY_FEASIBLE`).
+const OUTCLASS_MARGIN: f64 = 0.01;
 /// Convergence tolerances of the coarse programs (defects in m, rad, m/s; scaled KKT
 /// residual): their optimum is only a starting point and a screening duration, which these
 /// move by far less than `SCREEN_MARGIN`; the fine program is held to the caller's.
@@ -161,17 +164,20 @@ impl<'a> Leg<'a> {
     }
 
     /// Winding `k` on the fine grid from `start`, checked (re-integration, `verify`); a
-    /// re-integration miss is also kept in `missed`.
+    /// re-integration miss is also kept in `missed`. `None` when the run was abandoned, nearly
+    /// converged above `abandon_above_s` (`sqp::Settings`): another winding is faster.
     pub(super) fn fine(
         &self,
         hyp: usize,
         k: i32,
         start: Option<&Trajectory>,
         rho0: f64,
-    ) -> (usize, Result<Solution, CollocationError>) {
+        abandon_above_s: f64,
+    ) -> (usize, Option<Result<Solution, CollocationError>>) {
         let (nlp, chi_f) = self.program(hyp, self.options.intervals, k);
         let s = sqp::Settings {
             rho0,
+            abandon_above_s,
             ..settings(self.options)
         };
         match self.run(&nlp, chi_f, start, &s) {
@@ -182,9 +188,13 @@ impl<'a> Leg<'a> {
                         m.push((hyp, k, trajectory_of(&nlp, &out.z)));
                     }
                 }
-                (out.iterations, r)
+                (out.iterations, Some(r))
             }
-            Err(f) => failure(f, hyp, k),
+            Err(Failure::Outclassed { iteration }) => (iteration, None),
+            Err(f) => {
+                let (it, r) = failure(f, hyp, k);
+                (it, Some(r))
+            }
         }
     }
 
@@ -209,20 +219,38 @@ impl<'a> Leg<'a> {
                 .iter()
                 .filter_map(|(_, (_, c))| c.as_ref().ok().map(|(t, _)| *t))
                 .fold(f64::INFINITY, f64::min);
-            let picked: Vec<(i32, usize, &Trajectory)> = coarse
+            let mut picked: Vec<(f64, i32, usize, &Trajectory)> = coarse
                 .iter()
                 .filter_map(|(k, (it, c))| match c {
-                    Ok((t, traj)) if *t <= best * (1.0 + SCREEN_MARGIN) => Some((*k, *it, traj)),
+                    Ok((t, traj)) if *t <= best * (1.0 + SCREEN_MARGIN) => {
+                        Some((*t, *k, *it, traj))
+                    }
                     _ => None,
                 })
                 .collect();
-            let refined: Results = picked
-                .par_iter()
-                .map(|&(k, it, traj)| {
-                    let (fine_it, r) = self.fine(hyp, k, Some(traj), WARM_RHO0);
-                    (k, it + fine_it, r)
-                })
-                .collect();
+            // The best coarse winding first; the others in parallel, abandoned once nearly
+            // converged above its fine duration by `OUTCLASS_MARGIN`.
+            picked.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let refine = |&(_, k, it, traj): &(f64, i32, usize, &Trajectory), beat: f64| {
+                let (fine_it, r) = self.fine(hyp, k, Some(traj), WARM_RHO0, beat);
+                (k, it, fine_it, r)
+            };
+            let mut refined: Results = Vec::with_capacity(picked.len());
+            if let Some((first, rest)) = picked.split_first() {
+                let mut runs = vec![refine(first, f64::INFINITY)];
+                let beat = match &runs[0].3 {
+                    Some(Ok(s)) => s.duration_s * (1.0 + OUTCLASS_MARGIN),
+                    _ => f64::INFINITY,
+                };
+                runs.extend(rest.par_iter().map(|c| refine(c, beat)).collect::<Vec<_>>());
+                for (k, coarse_it, fine_it, r) in runs {
+                    match r {
+                        Some(r) => refined.push((k, coarse_it + fine_it, r)),
+                        // Abandoned: counted with the screened-out windings below.
+                        None => spent += fine_it,
+                    }
+                }
+            }
             // A converged winding that misses the re-integration would miss it from any
             // start (the grid is too coarse: the caller refines it), so only convergence
             // failures are retried without continuation.
@@ -249,10 +277,16 @@ impl<'a> Leg<'a> {
         // rule out in parallel.
         let fine = shortest_first(
             windings,
-            |k| self.fine(hyp, k, self.guess, 1.0),
-            |(_, r)| r.as_ref().map_or(f64::INFINITY, |s| s.duration_s),
+            |k| self.fine(hyp, k, self.guess, 1.0, f64::INFINITY),
+            |(_, r)| match r {
+                Some(Ok(s)) => s.duration_s,
+                _ => f64::INFINITY,
+            },
         );
-        out.extend(fine.into_iter().map(|(k, (it, r))| (k, it, r)));
+        out.extend(
+            fine.into_iter()
+                .filter_map(|(k, (it, r))| r.map(|r| (k, it, r))),
+        );
         (out, spent)
     }
 }
@@ -294,6 +328,15 @@ fn failure<T>(f: Failure, hyp: usize, k: i32) -> (usize, Result<T, CollocationEr
                 ),
             }),
         ),
+        // Only runs given a duration to beat are abandoned (`Leg::fine`).
+        Failure::Outclassed { iteration } => (
+            iteration,
+            Err(CollocationError::NotConverged {
+                iterations: iteration,
+                defect_residual: f64::NAN,
+                kkt_residual: f64::NAN,
+            }),
+        ),
         Failure::NotConverged(out) => (
             out.iterations,
             Err(CollocationError::NotConverged {
@@ -302,5 +345,67 @@ fn failure<T>(f: Failure, hyp: usize, k: i32) -> (usize, Result<T, CollocationEr
                 kkt_residual: out.kkt_residual,
             }),
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{leg, s1};
+    use super::*;
+    use crate::wind::WindField;
+    use nalgebra::Vector3;
+
+    /// S1 in its piecewise wind, winding 0, hypothesis 2 (the leg ends after the switch) on the
+    /// coarse grid from the straight-line guess: the SQP lands on a minimiser of the violation
+    /// (10.9, not zero) and used to run 24 iterations there, the last 15 at the penalty's cap
+    /// with interior-point solves of 35-60 iterations; it now stops after `INFEASIBLE_STALL`.
+    #[test]
+    fn an_infeasible_stationary_point_is_left_early() {
+        let m = s1();
+        let wind = WindField::new(&m.wind);
+        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
+        let options = Options::for_mission(&m);
+        let missed = Mutex::new(Vec::new());
+        let leg = Leg::new(&problem, &options, None, &missed);
+        let (iterations, r) = leg.coarse(1, options.intervals / COARSE_DIVISOR, 0);
+        assert!(r.is_err(), "winding 0 is infeasible from this start");
+        assert!(iterations <= 15, "{iterations} iterations");
+    }
+
+    /// S1 in a 0.3 m/s tailwind: winding +1 (a loop) is within the screening margin on the
+    /// coarse grid (17.09 s against 16.57 s) but loses on the fine one (16.95 s against
+    /// 16.42 s). Given the winner's duration to beat, its run is abandoned within a few
+    /// iterations; run to the end it converges above that duration, so abandoning it changed
+    /// nothing.
+    #[test]
+    fn a_winding_that_cannot_win_is_abandoned() {
+        let m = s1();
+        let wind = WindField::constant(Vector3::new(0.3, 0.0, 0.0));
+        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
+        let options = Options::for_mission(&m);
+        let missed = Mutex::new(Vec::new());
+        let leg = Leg::new(&problem, &options, None, &missed);
+        let n = options.intervals / COARSE_DIVISOR;
+        let start = |k| match leg.coarse(0, n, k).1 {
+            Ok((_, traj)) => traj,
+            Err(e) => panic!("coarse winding {k}: {e}"),
+        };
+        let (w0, w1) = (start(0), start(1));
+        let best = match leg.fine(0, 0, Some(&w0), WARM_RHO0, f64::INFINITY).1 {
+            Some(Ok(s)) => s.duration_s,
+            other => panic!("winding 0: {other:?}"),
+        };
+        let beat = best * (1.0 + OUTCLASS_MARGIN);
+        let (abandoned_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, beat);
+        assert!(r.is_none(), "{r:?}");
+        let (converged_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, f64::INFINITY);
+        match r {
+            Some(Ok(s)) => assert!(s.duration_s > beat, "{} against {beat}", s.duration_s),
+            other => panic!("winding 1: {other:?}"),
+        }
+        assert!(
+            abandoned_after < converged_after,
+            "{abandoned_after} against {converged_after}"
+        );
     }
 }

@@ -41,6 +41,22 @@ const SOC_MAX_VIOLATION: f64 = 0.1;
 /// Rejected steps in a row, with `rho` at its cap, after which a run is stalled.
 const STUCK_LIMIT: usize = 5;
 
+/// Cap of the elastic penalty's steering (`mu` grows beyond it only with the multipliers).
+const MU_MAX: f64 = 1e8;
+/// Iterations at the penalty's cap without the violation falling by `STALL_PROGRESS`
+/// (relative) after which a run has found an infeasible stationary point, a minimiser of
+/// the violation that is not zero (S1 in the piecewise wind, winding 0, on the coarse grid:
+/// the violation sits at 10.9 from iteration 6 to 24, the penalty at its cap from 9).
+const INFEASIBLE_STALL: usize = 5;
+const STALL_PROGRESS: f64 = 1e-3;
+
+/// A run within these violation (m, rad, m/s) and scaled KKT residual is nearly converged:
+/// its duration moves by little more. From a coarse optimum, S1's losing windings move by
+/// 0.07 % (piecewise wind, k = -1: 16.8898 s at a violation of 1.7e-3 and a residual of
+/// 1.2e-3, 16.8783 s at convergence 16 iterations later); `search::OUTCLASS_MARGIN` is 1 %.
+const NEARLY_FEASIBLE: f64 = 1e-4;
+const NEARLY_STATIONARY: f64 = 1e-2;
+
 /// The nonlinear program of one heading winding and one wind hypothesis.
 pub(crate) struct Nlp<'a> {
     pub tr: Transcription,
@@ -70,6 +86,9 @@ pub(crate) struct Settings {
     /// Initial proximal weight `rho`: 1 from a rough guess; small from a point near the
     /// optimum (a coarse grid's solution), whose full steps need no damping.
     pub rho0: f64,
+    /// A duration, s, that another winding already reaches with a margin: the run is
+    /// abandoned ([`Failure::Outclassed`]) once it is nearly converged above it.
+    pub abandon_above_s: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -82,7 +101,14 @@ pub(crate) struct Outcome {
 
 #[derive(Debug, Clone)]
 pub(crate) enum Failure {
-    Infeasible { iteration: usize },
+    Infeasible {
+        iteration: usize,
+    },
+    /// Nearly converged (`NEARLY_FEASIBLE`, `NEARLY_STATIONARY`) to a duration above
+    /// `Settings::abandon_above_s`: this winding cannot win.
+    Outclassed {
+        iteration: usize,
+    },
     NotConverged(Outcome),
 }
 
@@ -331,6 +357,9 @@ impl Nlp<'_> {
         let mut last_decrease = f64::INFINITY;
         // Consecutive rejected steps with the proximal weight at its cap.
         let mut stuck = 0;
+        // The violation when the penalty last reached its cap or fell since, and the
+        // iterations since.
+        let (mut capped_violation, mut flat) = (f64::INFINITY, 0);
         let mut outcome = Outcome {
             z: z.clone(),
             iterations: 0,
@@ -356,6 +385,22 @@ impl Nlp<'_> {
             }
             if it == s.max_iterations {
                 break;
+            }
+            if viol_inf <= NEARLY_FEASIBLE
+                && kkt <= NEARLY_STATIONARY
+                && self.tr.total(&z) > s.abandon_above_s
+            {
+                return Err(Failure::Outclassed { iteration: it });
+            }
+            if mu >= MU_MAX {
+                if viol < (1.0 - STALL_PROGRESS) * capped_violation {
+                    (capped_violation, flat) = (viol, 0);
+                } else {
+                    flat += 1;
+                    if flat >= INFEASIBLE_STALL {
+                        break;
+                    }
+                }
             }
             let blocks = self.hessian_blocks(&z, &y);
             self.p_triplets(&blocks, rho, &mut p_trip);
@@ -480,7 +525,7 @@ impl Nlp<'_> {
             }
             // Steering: a QP that needs its slacks asks for a larger penalty.
             if slack > 0.5 * viol && slack > 1e-9 {
-                mu = (mu * 3.0).min(1e8);
+                mu = (mu * 3.0).min(MU_MAX);
             }
             match accepted {
                 Some(trial) => {
