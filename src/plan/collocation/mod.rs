@@ -31,7 +31,6 @@ mod verify;
 use crate::plan::trajectory::{self, LegProblem, Sample, Tolerance, Trajectory, Violation};
 use dynamics::Model;
 use nalgebra::Vector3;
-use setup::lower_bound_s;
 use sqp::{Nlp, Outcome};
 use std::f64::consts::TAU;
 use std::sync::Mutex;
@@ -233,7 +232,7 @@ fn solve_collecting(
         })
         .collect();
     windings.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.abs().cmp(&b.1.abs())));
-    let lower = lower_bound_s(problem);
+    let lower = leg.lower_s;
     let breaks = &leg.breaks;
     let mut total_iterations = 0;
     let mut last_error = None;

@@ -11,7 +11,9 @@
 //! The sparsity of P and A is the same at every iteration: the solver is set up once and its
 //! data updated in place (clarabel's `update_P/q/A/b`, which requires presolve and
 //! zero-dropping off); q too, since the elastic penalty `mu` changes between
-//! iterations.
+//! iterations. Before clarabel, the QP is tried on the previous solution's active set
+//! ([`super::active_set`]): one factorisation instead of an interior-point solve when the
+//! set has not changed, and a solution only when it passes the QP's KKT conditions.
 
 use super::active_set::ActiveSet;
 use clarabel::algebra::CscMatrix;

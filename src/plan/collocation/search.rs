@@ -4,11 +4,13 @@
 //! 1. Coarse grid (`N / COARSE_DIVISOR` intervals, from the caller's starting point): the
 //!    winding with the shortest turn first, then in parallel the others whose turn alone
 //!    (at the largest turn rate, a lower bound on their duration) is shorter than its coarse
-//!    duration with the screening margin.
+//!    duration with the screening margin; those whose turn is shorter than the leg's lower
+//!    bound can never be ruled out and run alongside the first.
 //! 2. Fine grid (`N` intervals): the windings whose coarse duration is within
-//!    `SCREEN_MARGIN` of the best coarse one, in parallel, each from its coarse optimum
-//!    (Betts, *Practical Methods for Optimal Control*, 4.7: a coarse solution starts the
-//!    finer mesh) with a small initial proximal weight.
+//!    `SCREEN_MARGIN` of the best coarse one, each from its coarse optimum (Betts, *Practical
+//!    Methods for Optimal Control*, 4.7: a coarse solution starts the finer mesh) with a small
+//!    initial proximal weight: the best coarse one first, then the others in parallel, each
+//!    abandoned once nearly converged above the first one's duration by `OUTCLASS_MARGIN`.
 //! 3. When no winding converges on the fine grid this way (or the grid is too small to
 //!    coarsen), every winding is solved there from the caller's starting point, as without
 //!    continuation: the shortest turn first, then those its duration does not rule out.
@@ -23,7 +25,7 @@
 //! has the fine one's constraints at fewer points: it is the easier of the two).
 
 use super::dynamics::Model;
-use super::setup::{build, initial, phases};
+use super::setup::{build, initial, lower_bound_s, phases};
 use super::sqp::{self, Failure, Nlp, Outcome};
 use super::{finish, settings, trajectory_of, CollocationError, Options, Solution};
 use crate::plan::trajectory::{LegProblem, Trajectory};
@@ -62,6 +64,8 @@ pub(super) struct Leg<'a> {
     pub base: f64,
     /// Switching times of the forecast after the leg's start, relative to it, s.
     pub breaks: Vec<f64>,
+    /// A lower bound on the leg's duration on any grid, s (`setup::lower_bound_s`).
+    pub lower_s: f64,
     pub guess: Option<&'a Trajectory>,
     /// Every fine solution that missed the re-integration tolerance: `(hypothesis, winding,
     /// samples)`, the start of the next finer grid (`super::solve_refined`).
@@ -107,6 +111,7 @@ impl<'a> Leg<'a> {
             model,
             base,
             breaks,
+            lower_s: lower_bound_s(problem),
             guess,
             missed,
         }
@@ -209,6 +214,7 @@ impl<'a> Leg<'a> {
         if !solved_guess && n >= MIN_COARSE_INTERVALS.max(2 * (hyp + 1)) {
             let coarse = shortest_first(
                 windings,
+                self.lower_s,
                 |k| self.coarse(hyp, n, k),
                 |(_, c)| {
                     c.as_ref()
@@ -277,6 +283,7 @@ impl<'a> Leg<'a> {
         // rule out in parallel.
         let fine = shortest_first(
             windings,
+            self.lower_s,
             |k| self.fine(hyp, k, self.guess, 1.0, f64::INFINITY),
             |(_, r)| match r {
                 Some(Ok(s)) => s.duration_s,
@@ -293,26 +300,33 @@ impl<'a> Leg<'a> {
 
 /// Solves the shortest turn of `windings` (`(turn bound s, k)`, shortest first) first, then in
 /// parallel every other winding whose turn bound is below the first one's `bound` (a winding
-/// that must turn longer than that cannot win); results in that order.
+/// that must turn longer than that cannot win); results in that order. The windings whose
+/// turn bound is below `floor_s` (a lower bound on every duration, so on every `bound`) can
+/// never be ruled out: they run alongside the first.
 fn shortest_first<R: Send>(
     windings: &[(f64, i32)],
+    floor_s: f64,
     solve: impl Fn(i32) -> R + Sync,
     bound: impl Fn(&R) -> f64,
 ) -> Vec<(i32, R)> {
-    let Some(&(_, first)) = windings.first() else {
+    let Some((&(_, first), others)) = windings.split_first() else {
         return Vec::new();
     };
-    let r = solve(first);
-    let limit = bound(&r);
-    let rest: Vec<i32> = windings
+    let (sure, maybe): (Vec<_>, Vec<_>) = others.iter().partition(|(b, _)| *b < floor_s);
+    let mut now: Vec<i32> = vec![first];
+    now.extend(sure.iter().map(|(_, k)| *k));
+    let mut done: Vec<(i32, R)> = now.par_iter().map(|&k| (k, solve(k))).collect();
+    let limit = bound(&done[0].1);
+    let later: Vec<i32> = maybe
         .iter()
-        .skip(1)
         .filter(|(turn_bound_s, _)| *turn_bound_s < limit)
         .map(|(_, k)| *k)
         .collect();
-    let mut out = vec![(first, r)];
-    out.extend(rest.par_iter().map(|&k| (k, solve(k))).collect::<Vec<_>>());
-    out
+    done.extend(later.par_iter().map(|&k| (k, solve(k))).collect::<Vec<_>>());
+    // In the order of `windings`.
+    let rank = |k: i32| windings.iter().position(|w| w.1 == k);
+    done.sort_by_key(|(k, _)| rank(*k));
+    done
 }
 
 /// The diagnostic of a failed SQP run, with its iterations.
