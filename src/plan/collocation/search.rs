@@ -422,4 +422,20 @@ mod tests {
             "{abandoned_after} against {converged_after}"
         );
     }
+
+    /// The first winding's bound (here 4 s) rules out the turns at least that long; the turns
+    /// shorter than the floor (2 s) run alongside the first; results keep the windings' order.
+    #[test]
+    fn windings_below_the_floor_are_never_ruled_out() {
+        let windings = [(0.0, 0), (1.0, 1), (3.0, -2), (5.0, -1), (30.0, 2)];
+        for (limit, expected) in [(4.0, vec![0, 1, -2]), (10.0, vec![0, 1, -2, -1])] {
+            let out = shortest_first(&windings, 2.0, |k| k * 10, |_| limit);
+            let ks: Vec<i32> = out.iter().map(|(k, _)| *k).collect();
+            assert_eq!(ks, expected);
+            assert!(out.iter().all(|(k, r)| *r == k * 10));
+        }
+        // Even a first result that rules everything out leaves the ones below the floor.
+        let out = shortest_first(&windings, 2.0, |k| k, |_| 0.0);
+        assert_eq!(out.iter().map(|(k, _)| *k).collect::<Vec<_>>(), vec![0, 1]);
+    }
 }
