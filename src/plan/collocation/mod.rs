@@ -296,14 +296,14 @@ fn pick(
     })
 }
 
-fn settings(o: &Options) -> sqp::Settings {
+fn settings(o: &Options) -> sqp::Settings<'static> {
     sqp::Settings {
         max_iterations: o.max_iterations,
         tol_defect: o.tol_defect,
         tol_kkt: o.tol_kkt,
         tol_step: o.tol_step,
         rho0: 1.0,
-        abandon_above_s: f64::INFINITY,
+        abandon_above: None,
     }
 }
 

@@ -68,7 +68,7 @@ fn from_missed(
             .par_iter()
             .filter(|s| s.0 == hyp)
             .filter_map(|(h, k, samples)| {
-                let (it, r) = leg.fine(*h, *k, Some(samples), WARM_RHO0, f64::INFINITY);
+                let (it, r) = leg.fine(*h, *k, Some(samples), WARM_RHO0, None);
                 r.map(|r| (*k, it, r))
             })
             .collect();

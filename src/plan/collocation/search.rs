@@ -9,8 +9,9 @@
 //! 2. Fine grid (`N` intervals): the windings whose coarse duration is within
 //!    `SCREEN_MARGIN` of the best coarse one, each from its coarse optimum (Betts, *Practical
 //!    Methods for Optimal Control*, 4.7: a coarse solution starts the finer mesh) with a small
-//!    initial proximal weight: the best coarse one first, then the others in parallel, each
-//!    abandoned once nearly converged above the first one's duration by `OUTCLASS_MARGIN`.
+//!    initial proximal weight, in parallel: the others than the best coarse one are each
+//!    abandoned once nearly converged above its fine duration by `OUTCLASS_MARGIN` (from
+//!    when it is known).
 //! 3. When no winding converges on the fine grid this way (or the grid is too small to
 //!    coarsen), every winding is solved there from the caller's starting point, as without
 //!    continuation: the shortest turn first, then those its duration does not rule out.
@@ -26,7 +27,7 @@
 
 use super::dynamics::Model;
 use super::setup::{build, initial, lower_bound_s, phases};
-use super::sqp::{self, Failure, Nlp, Outcome};
+use super::sqp::{self, Bar, Failure, Nlp, Outcome};
 use super::{finish, settings, trajectory_of, CollocationError, Options, Solution};
 use crate::plan::trajectory::{LegProblem, Trajectory};
 use rayon::prelude::*;
@@ -170,19 +171,19 @@ impl<'a> Leg<'a> {
 
     /// Winding `k` on the fine grid from `start`, checked (re-integration, `verify`); a
     /// re-integration miss is also kept in `missed`. `None` when the run was abandoned, nearly
-    /// converged above `abandon_above_s` (`sqp::Settings`): another winding is faster.
+    /// converged above `abandon_above` (`sqp::Settings`): another winding is faster.
     pub(super) fn fine(
         &self,
         hyp: usize,
         k: i32,
         start: Option<&Trajectory>,
         rho0: f64,
-        abandon_above_s: f64,
+        abandon_above: Option<&Bar>,
     ) -> (usize, Option<Result<Solution, CollocationError>>) {
         let (nlp, chi_f) = self.program(hyp, self.options.intervals, k);
         let s = sqp::Settings {
             rho0,
-            abandon_above_s,
+            abandon_above,
             ..settings(self.options)
         };
         match self.run(&nlp, chi_f, start, &s) {
@@ -234,27 +235,29 @@ impl<'a> Leg<'a> {
                     _ => None,
                 })
                 .collect();
-            // The best coarse winding first; the others in parallel, abandoned once nearly
-            // converged above its fine duration by `OUTCLASS_MARGIN`.
+            // All in parallel, the best coarse winding first; the others are abandoned once
+            // nearly converged above its fine duration by `OUTCLASS_MARGIN` (as soon as it is
+            // known). Only losers are abandoned, so the result does not depend on the timing.
             picked.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let refine = |&(_, k, it, traj): &(f64, i32, usize, &Trajectory), beat: f64| {
-                let (fine_it, r) = self.fine(hyp, k, Some(traj), WARM_RHO0, beat);
-                (k, it, fine_it, r)
-            };
-            let mut refined: Results = Vec::with_capacity(picked.len());
-            if let Some((first, rest)) = picked.split_first() {
-                let mut runs = vec![refine(first, f64::INFINITY)];
-                let beat = match &runs[0].3 {
-                    Some(Ok(s)) => s.duration_s * (1.0 + OUTCLASS_MARGIN),
-                    _ => f64::INFINITY,
-                };
-                runs.extend(rest.par_iter().map(|c| refine(c, beat)).collect::<Vec<_>>());
-                for (k, coarse_it, fine_it, r) in runs {
-                    match r {
-                        Some(r) => refined.push((k, coarse_it + fine_it, r)),
-                        // Abandoned: counted with the screened-out windings below.
-                        None => spent += fine_it,
+            let bar = Bar::new();
+            let runs: Vec<_> = picked
+                .par_iter()
+                .enumerate()
+                .map(|(i, &(_, k, coarse_it, traj))| {
+                    let (fine_it, r) =
+                        self.fine(hyp, k, Some(traj), WARM_RHO0, (i > 0).then_some(&bar));
+                    if let (0, Some(Ok(s))) = (i, &r) {
+                        bar.set(s.duration_s * (1.0 + OUTCLASS_MARGIN));
                     }
+                    (k, coarse_it, fine_it, r)
+                })
+                .collect();
+            let mut refined: Results = Vec::with_capacity(runs.len());
+            for (k, coarse_it, fine_it, r) in runs {
+                match r {
+                    Some(r) => refined.push((k, coarse_it + fine_it, r)),
+                    // Abandoned: counted with the screened-out windings below.
+                    None => spent += fine_it,
                 }
             }
             // A converged winding that misses the re-integration would miss it from any
@@ -284,7 +287,7 @@ impl<'a> Leg<'a> {
         let fine = shortest_first(
             windings,
             self.lower_s,
-            |k| self.fine(hyp, k, self.guess, 1.0, f64::INFINITY),
+            |k| self.fine(hyp, k, self.guess, 1.0, None),
             |(_, r)| match r {
                 Some(Ok(s)) => s.duration_s,
                 _ => f64::INFINITY,
@@ -405,14 +408,16 @@ mod tests {
             Err(e) => panic!("coarse winding {k}: {e}"),
         };
         let (w0, w1) = (start(0), start(1));
-        let best = match leg.fine(0, 0, Some(&w0), WARM_RHO0, f64::INFINITY).1 {
+        let best = match leg.fine(0, 0, Some(&w0), WARM_RHO0, None).1 {
             Some(Ok(s)) => s.duration_s,
             other => panic!("winding 0: {other:?}"),
         };
         let beat = best * (1.0 + OUTCLASS_MARGIN);
-        let (abandoned_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, beat);
+        let bar = Bar::new();
+        bar.set(beat);
+        let (abandoned_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, Some(&bar));
         assert!(r.is_none(), "{r:?}");
-        let (converged_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, f64::INFINITY);
+        let (converged_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, None);
         match r {
             Some(Ok(s)) => assert!(s.duration_s > beat, "{} against {beat}", s.duration_s),
             other => panic!("winding 1: {other:?}"),

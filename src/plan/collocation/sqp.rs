@@ -27,6 +27,7 @@ use super::qp::{Pattern, QpFailure, Rows, Subproblem};
 use super::transcription::Transcription;
 use crate::ir::Shape;
 use nalgebra::{DMatrix, Vector3};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Cap of the proximal weight `rho` (the trust region at its smallest).
 const RHO_MAX: f64 = 1e8;
@@ -77,8 +78,27 @@ pub(crate) struct Nlp<'a> {
     pub time_scale_s: f64,
 }
 
+/// A duration to beat, s, that one run publishes and runs in parallel read (`f64` bits in an
+/// atomic; infinite until set).
+#[derive(Debug)]
+pub(crate) struct Bar(AtomicU64);
+
+impl Bar {
+    pub(crate) fn new() -> Self {
+        Bar(AtomicU64::new(f64::INFINITY.to_bits()))
+    }
+
+    pub(crate) fn set(&self, duration_s: f64) {
+        self.0.store(duration_s.to_bits(), Ordering::Relaxed);
+    }
+
+    pub(crate) fn get(&self) -> f64 {
+        f64::from_bits(self.0.load(Ordering::Relaxed))
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Settings {
+pub(crate) struct Settings<'a> {
     pub max_iterations: usize,
     pub tol_defect: f64,
     pub tol_kkt: f64,
@@ -86,9 +106,9 @@ pub(crate) struct Settings {
     /// Initial proximal weight `rho`: 1 from a rough guess; small from a point near the
     /// optimum (a coarse grid's solution), whose full steps need no damping.
     pub rho0: f64,
-    /// A duration, s, that another winding already reaches with a margin: the run is
-    /// abandoned ([`Failure::Outclassed`]) once it is nearly converged above it.
-    pub abandon_above_s: f64,
+    /// A duration, s, that another winding reaches with a margin (once it is known): the run
+    /// is abandoned ([`Failure::Outclassed`]) when nearly converged above it.
+    pub abandon_above: Option<&'a Bar>,
 }
 
 #[derive(Debug, Clone)]
@@ -105,7 +125,7 @@ pub(crate) enum Failure {
         iteration: usize,
     },
     /// Nearly converged (`NEARLY_FEASIBLE`, `NEARLY_STATIONARY`) to a duration above
-    /// `Settings::abandon_above_s`: this winding cannot win.
+    /// `Settings::abandon_above`: this winding cannot win.
     Outclassed {
         iteration: usize,
     },
@@ -388,7 +408,7 @@ impl Nlp<'_> {
             }
             if viol_inf <= NEARLY_FEASIBLE
                 && kkt <= NEARLY_STATIONARY
-                && self.tr.total(&z) > s.abandon_above_s
+                && s.abandon_above.is_some_and(|b| self.tr.total(&z) > b.get())
             {
                 return Err(Failure::Outclassed { iteration: it });
             }
