@@ -303,16 +303,11 @@ mod tests {
     use crate::plan::collocation::qp::Pattern;
     use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SupportedConeT};
 
-    /// A small seeded generator (xorshift64*), enough for test data.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let v = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
-            (v >> 11) as f64 / (1u64 << 53) as f64
-        }
+    use crate::testing::Rng;
+
+    /// Uniform in [0, 1).
+    fn unit(rng: &mut Rng) -> f64 {
+        0.5 * (rng.uniform() + 1.0)
     }
 
     /// A random strictly convex QP with `me` equalities and box bounds on every variable
@@ -323,10 +318,10 @@ mod tests {
         for j in 0..n {
             if j > 0 {
                 pt.push((j - 1, j));
-                pv.push(0.3 * (rng.next() - 0.5));
+                pv.push(0.3 * (unit(rng) - 0.5));
             }
             pt.push((j, j));
-            pv.push(1.0 + rng.next());
+            pv.push(1.0 + unit(rng));
         }
         let mut at = Vec::new();
         let mut av = Vec::new();
@@ -334,12 +329,12 @@ mod tests {
             for c in [i, i + 1, (i * 7 + 3) % n] {
                 if !at.contains(&(i, c)) {
                     at.push((i, c));
-                    av.push(rng.next() - 0.5 + if c == i { 2.0 } else { 0.0 });
+                    av.push(unit(rng) - 0.5 + if c == i { 2.0 } else { 0.0 });
                 }
             }
         }
         // Feasible by construction: the equalities hold at a point inside the box.
-        let x0: Vec<f64> = (0..n).map(|_| 0.5 * (rng.next() - 0.5)).collect();
+        let x0: Vec<f64> = (0..n).map(|_| 0.5 * (unit(rng) - 0.5)).collect();
         let mut b = vec![0.0; me + 2 * n];
         for (&(i, c), v) in at.iter().zip(&av) {
             b[i] += v * x0[c];
@@ -349,14 +344,14 @@ mod tests {
             av.push(1.0);
             at.push((me + 2 * j + 1, j));
             av.push(-1.0);
-            b[me + 2 * j] = 0.3 + 0.5 * rng.next();
-            b[me + 2 * j + 1] = 0.3 + 0.5 * rng.next();
+            b[me + 2 * j] = 0.3 + 0.5 * unit(rng);
+            b[me + 2 * j + 1] = 0.3 + 0.5 * unit(rng);
         }
         let mut p = Pattern::new(n, n, &pt);
         p.fill(&pv);
         let mut a = Pattern::new(me + 2 * n, n, &at);
         a.fill(&av);
-        let q = (0..n).map(|_| 2.0 * (rng.next() - 0.5)).collect();
+        let q = (0..n).map(|_| 2.0 * (unit(rng) - 0.5)).collect();
         (p, a, q, b)
     }
 
