@@ -40,8 +40,8 @@ const COARSE_DIVISOR: usize = 4;
 const MIN_COARSE_INTERVALS: usize = 10;
 /// Windings whose coarse duration is within this fraction of the best are refined.
 const SCREEN_MARGIN: f64 = 0.05;
-/// A winding refined after the best coarse one is abandoned once nearly converged above the
-/// latter's fine duration by this fraction (`sqp::NEARLY_FEASIBLE`).
+/// A refined winding other than the best coarse one is abandoned once nearly converged above
+/// the latter's fine duration by this fraction (`sqp::NEARLY_FEASIBLE`).
 const OUTCLASS_MARGIN: f64 = 0.01;
 /// Convergence tolerances of the coarse programs (defects in m, rad, m/s; scaled KKT
 /// residual): their optimum is only a starting point and a screening duration, which these
@@ -196,7 +196,7 @@ impl<'a> Leg<'a> {
                 }
                 (out.iterations, Some(r))
             }
-            Err(Failure::Outclassed { iteration }) => (iteration, None),
+            Err(Failure::Outclassed(out)) => (out.iterations, None),
             Err(f) => {
                 let (it, r) = failure(f, hyp, k);
                 (it, Some(r))
@@ -345,16 +345,9 @@ fn failure<T>(f: Failure, hyp: usize, k: i32) -> (usize, Result<T, CollocationEr
                 ),
             }),
         ),
-        // Only runs given a duration to beat are abandoned (`Leg::fine`).
-        Failure::Outclassed { iteration } => (
-            iteration,
-            Err(CollocationError::NotConverged {
-                iterations: iteration,
-                defect_residual: f64::NAN,
-                kkt_residual: f64::NAN,
-            }),
-        ),
-        Failure::NotConverged(out) => (
+        // Only runs given a duration to beat are abandoned (`Leg::fine` takes them apart);
+        // anywhere else an abandoned run is one that did not converge.
+        Failure::NotConverged(out) | Failure::Outclassed(out) => (
             out.iterations,
             Err(CollocationError::NotConverged {
                 iterations: out.iterations,

@@ -20,6 +20,9 @@
 //!   projected gradient of the Lagrangian (the KKT residual, in scaled variables) is below
 //!   `tol_kkt`, or the last step (scaled) or the merit decrease the last QP predicted is below
 //!   `tol_step` (the QP's own accuracy, ~1e-9, puts a floor under the KKT residual).
+//! - Stopped early, as not converged: stalled at the proximal cap (`STUCK_LIMIT`), or at an
+//!   infeasible stationary point (`INFEASIBLE_STALL`); abandoned ([`Failure::Outclassed`])
+//!   when nearly converged above a duration another winding reaches.
 
 use super::dynamics::Model;
 use super::obstacles::signed_distance;
@@ -125,10 +128,8 @@ pub(crate) enum Failure {
         iteration: usize,
     },
     /// Nearly converged (`NEARLY_FEASIBLE`, `NEARLY_STATIONARY`) to a duration above
-    /// `Settings::abandon_above`: this winding cannot win.
-    Outclassed {
-        iteration: usize,
-    },
+    /// `Settings::abandon_above`: this winding cannot win. The point reached.
+    Outclassed(Outcome),
     NotConverged(Outcome),
 }
 
@@ -410,7 +411,7 @@ impl Nlp<'_> {
                 && kkt <= NEARLY_STATIONARY
                 && s.abandon_above.is_some_and(|b| self.tr.total(&z) > b.get())
             {
-                return Err(Failure::Outclassed { iteration: it });
+                return Err(Failure::Outclassed(outcome));
             }
             if mu >= MU_MAX {
                 if viol < (1.0 - STALL_PROGRESS) * capped_violation {
