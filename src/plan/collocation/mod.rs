@@ -6,9 +6,10 @@
 //! constant with phase boundaries at its switching times, state and control bounds, fixed
 //! boundary configurations and the clearance from every obstacle ([`obstacles`]). The program
 //! is solved by SQP ([`sqp`]) whose convex subproblems are sparse QPs solved by clarabel
-//! ([`qp`]). The heading is an angle: the target heading is tried with a few windings
-//! `chi_f + 2 pi k` and the fastest is kept: each first on a coarse grid, whose optimum starts
-//! the fine one, and only those near the best coarse duration refined ([`search`]). Every
+//! ([`qp`]), each first on the previous QP's active set ([`active_set`]). The heading is an
+//! angle: the target heading is tried with a few windings `chi_f + 2 pi k` and the fastest is
+//! kept: each first on a coarse grid, whose optimum starts the fine one, and only those near
+//! the best coarse duration refined, the losers abandoned on the way ([`search`]). Every
 //! result is re-integrated with RK4 ([`verify`]) and passed through
 //! [`crate::plan::trajectory::verify`]; failures are diagnostics, never a silent bad
 //! trajectory. Method and choices: `docs/planning.md`,
