@@ -145,7 +145,7 @@ impl Subproblem {
     pub(crate) fn solve(&mut self) -> Result<Step, QpFailure> {
         if let Some(set) = self.active.as_mut() {
             if let Some(sol) = set.solve(&self.p.csc, &self.a.csc, &self.q, &self.b) {
-                return Ok(self.step(sol.x, &sol.z));
+                return Ok(Step::of(self.rows, sol.x, &sol.z));
             }
         }
         let updated = match self.solver.as_mut() {
@@ -187,19 +187,20 @@ impl Subproblem {
             }
             _ => return Err(QpFailure::Numerical),
         }
+        let step = Step::of(self.rows, sol.x.clone(), &sol.z);
         let n_eq = self.rows.defects + self.rows.fixed;
         let guess: Vec<bool> = (n_eq..sol.z.len()).map(|i| sol.z[i] > sol.s[i]).collect();
-        let (x, z) = (sol.x.clone(), sol.z.clone());
         match self.active.as_mut() {
             Some(set) => set.active = guess,
             None => self.active = ActiveSet::new(&self.p.csc, &self.a.csc, n_eq, guess),
         }
-        Ok(self.step(x, &z))
+        Ok(step)
     }
+}
 
+impl Step {
     /// The step and the defect and clearance multipliers of a QP solution `(x, z)`.
-    fn step(&self, x: Vec<f64>, z: &[f64]) -> Step {
-        let r = self.rows;
+    fn of(r: Rows, x: Vec<f64>, z: &[f64]) -> Self {
         let c0 = r.defects + r.fixed;
         Step {
             p: x,
