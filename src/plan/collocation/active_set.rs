@@ -284,6 +284,60 @@ impl ActiveSet {
     }
 }
 
+impl ActiveSet {
+    /// The correction of least `d'Md` (M diagonal, given as `metric` on P's sparsity: zero
+    /// off the diagonal) that meets the linearised equalities and the active rows,
+    /// `A_E d = b_E`, `A_W d = b_W`, and keeps the other rows `A_I d <= b_I`: Nocedal &
+    /// Wright's minimum-norm second-order correction (18.51 with 15.36), in the metric M,
+    /// from the last QP's active set, to which the rows it would violate are added (up to
+    /// `MAX_CORRECTIONS` times; none is released: the correction is small, and its rows'
+    /// multipliers do not matter). `None` when the rows cannot be met (to the optimality
+    /// checks' tolerance). The active set is left as it was.
+    pub(crate) fn project(
+        &mut self,
+        metric: &CscMatrix<f64>,
+        a: &CscMatrix<f64>,
+        b: &[f64],
+    ) -> Option<Vec<f64>> {
+        let n = self.n;
+        let saved = self.active.clone();
+        let tol_p = TOL * (1.0 + b.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+        let mut out = None;
+        for _ in 0..=MAX_CORRECTIONS {
+            let Some(x) = self.saddle_point(metric, a, &vec![0.0; n], b) else {
+                break;
+            };
+            let mut ap = vec![0.0; self.m];
+            for (c, xc) in x[..n].iter().enumerate() {
+                for k in a.colptr[c]..a.colptr[c + 1] {
+                    ap[a.rowval[k]] += a.nzval[k] * xc;
+                }
+            }
+            let met = (0..self.m)
+                .filter(|&i| self.is_active(i))
+                .all(|i| (ap[i] - b[i]).abs() <= tol_p);
+            if !met {
+                break;
+            }
+            let mut added = false;
+            for i in self.n_eq..self.m {
+                let w = i - self.n_eq;
+                // Each row to its own size: a bound at zero distance is met to 1e-9.
+                if !self.active[w] && b[i] - ap[i] < -TOL * (1.0 + b[i].abs()) {
+                    self.active[w] = true;
+                    added = true;
+                }
+            }
+            if !added {
+                out = Some(x[..n].to_vec());
+                break;
+            }
+        }
+        self.active = saved;
+        out
+    }
+}
+
 /// `out += alpha P x`, P symmetric given by its upper triangle.
 fn add_symmetric(p: &CscMatrix<f64>, alpha: f64, x: &[f64], out: &mut [f64]) {
     for j in 0..p.n {
@@ -474,5 +528,63 @@ mod tests {
         assert_eq!(found[0], 40);
         // The corrections do recover from wrong guesses, most of the time.
         assert!(found[1] >= 20 && found[2] >= 20, "recovered: {found:?}");
+    }
+
+    /// The least correction in a diagonal metric against the closed form
+    /// `d = M^-1 A_R' (A_R M^-1 A_R')^-1 b_R` over the equalities and active rows `R`, in
+    /// dense arithmetic (nalgebra's LU). These random systems are well conditioned; the
+    /// regularised solve is refined until its residual stops halving, so the two agree to
+    /// far better than the checks' `TOL` (1e-9 relative; measured: 1e-11).
+    #[test]
+    fn the_correction_is_the_least_in_its_metric() {
+        let mut rng = Rng(0x5eed_0011);
+        for trial in 0..20 {
+            let (n, me) = (12 + trial % 7, 5 + trial % 4);
+            let (p, a, _, b) = random_qp(&mut rng, n, me);
+            let mut metric = p.csc.clone();
+            let mut weight = vec![0.0; n];
+            for (j, w) in weight.iter_mut().enumerate() {
+                for k in metric.colptr[j]..metric.colptr[j + 1] {
+                    metric.nzval[k] = if metric.rowval[k] == j {
+                        *w = 0.5 + 2.0 * unit(&mut rng);
+                        *w
+                    } else {
+                        0.0
+                    };
+                }
+            }
+            // Every other variable's upper bound active beyond the equalities' leading
+            // (diagonally dominant, bidiagonal) columns `0..=me`, so that the active rows are
+            // well conditioned (bounds on those columns can make them nearly dependent).
+            let active: Vec<bool> = (0..2 * n).map(|w| w % 4 == 0 && w / 2 > me).collect();
+            let mut set = ActiveSet::new(&p.csc, &a.csc, me, active.clone()).expect("symbolic");
+            let rows: Vec<usize> = (0..a.csc.m).filter(|&i| i < me || active[i - me]).collect();
+            let mut ar = nalgebra::DMatrix::<f64>::zeros(rows.len(), n);
+            for c in 0..n {
+                for k in a.csc.colptr[c]..a.csc.colptr[c + 1] {
+                    if let Some(r) = rows.iter().position(|&i| i == a.csc.rowval[k]) {
+                        ar[(r, c)] = a.csc.nzval[k];
+                    }
+                }
+            }
+            let minv = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+                n,
+                weight.iter().map(|w| 1.0 / w),
+            ));
+            let br = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|&i| b[i]));
+            let gram = &ar * &minv * ar.transpose();
+            let lambda = gram.lu().solve(&br).expect("full row rank");
+            let reference = &minv * ar.transpose() * lambda;
+            let d = set
+                .project(&metric, &a.csc, &b)
+                .expect("the rows can be met");
+            for (j, v) in d.iter().enumerate() {
+                assert!(
+                    (v - reference[j]).abs() <= TOL * (1.0 + reference[j].abs()),
+                    "trial {trial}: d[{j}] = {v} against {}",
+                    reference[j]
+                );
+            }
+        }
     }
 }

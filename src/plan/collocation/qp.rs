@@ -198,6 +198,44 @@ impl Subproblem {
     }
 }
 
+impl Subproblem {
+    /// The least correction `d` in the metric `diag(metric)` (one entry per NLP variable, the
+    /// first columns) that meets the current `b`'s equalities and the last QP's active rows,
+    /// with the elastic slacks (the other columns) kept at zero ([`ActiveSet::project`]);
+    /// `None` before any QP was solved or when the rows cannot be met.
+    pub(crate) fn correction(&mut self, metric: &[f64]) -> Option<Vec<f64>> {
+        let set = self.active.as_mut()?;
+        let mut m = self.p.csc.clone();
+        for j in 0..m.n {
+            for k in m.colptr[j]..m.colptr[j + 1] {
+                let diagonal = m.rowval[k] == j && j < metric.len();
+                m.nzval[k] = if diagonal { metric[j] } else { 0.0 };
+            }
+        }
+        // The slacks' own rows (`-s <= 0`, every entry in a slack column) join the set.
+        let a = &self.a.csc;
+        let mut on_slack = vec![0_usize; a.m];
+        let mut entries = vec![0_usize; a.m];
+        for c in 0..a.n {
+            for k in a.colptr[c]..a.colptr[c + 1] {
+                entries[a.rowval[k]] += 1;
+                if c >= metric.len() {
+                    on_slack[a.rowval[k]] += 1;
+                }
+            }
+        }
+        let n_eq = self.rows.defects + self.rows.fixed;
+        let saved = set.active.clone();
+        for (w, active) in set.active.iter_mut().enumerate() {
+            let i = n_eq + w;
+            *active |= entries[i] > 0 && on_slack[i] == entries[i];
+        }
+        let d = set.project(&m, a, &self.b);
+        set.active = saved;
+        d
+    }
+}
+
 impl Step {
     /// The step and the defect and clearance multipliers of a QP solution `(x, z)`.
     fn of(r: Rows, x: Vec<f64>, z: &[f64]) -> Self {

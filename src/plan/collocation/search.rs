@@ -382,6 +382,39 @@ mod tests {
         assert!(iterations <= 15, "{iterations} iterations");
     }
 
+    /// S1 in its piecewise wind, winding +1, on the fine grid from its coarse optimum: at
+    /// iteration 5 the run is stationary (KKT residual 5.6e-7) at a violation of 3.8e-6, where
+    /// it used to take three more iterations (five QPs, their full steps rejected); restored
+    /// by least corrections (`sqp::Nlp::restore`), it stops there, at the same duration
+    /// (16.4205083 s both ways: the corrections move it by the violation's order, 1e-6, and
+    /// so does `tol_defect`).
+    #[test]
+    fn a_stationary_nearly_feasible_run_is_restored() {
+        let m = s1();
+        let wind = WindField::new(&m.wind);
+        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
+        let options = Options::for_mission(&m);
+        let missed = Mutex::new(Vec::new());
+        let leg = Leg::new(&problem, &options, None, &missed);
+        let start = match leg.coarse(1, options.intervals / COARSE_DIVISOR, 1).1 {
+            Ok((_, traj)) => traj,
+            Err(e) => panic!("coarse winding +1: {e}"),
+        };
+        let (iterations, r) = leg.fine(1, 1, Some(&start), WARM_RHO0, None);
+        match r {
+            Some(Ok(s)) => {
+                assert!((s.duration_s - 16.4205083).abs() < 1e-6, "{}", s.duration_s);
+                assert!(
+                    s.defect_residual <= options.tol_defect,
+                    "{}",
+                    s.defect_residual
+                );
+            }
+            other => panic!("winding +1: {other:?}"),
+        }
+        assert!(iterations <= 5, "{iterations} iterations");
+    }
+
     /// S1 in a 0.3 m/s tailwind: winding +1 (a loop) is within the screening margin on the
     /// coarse grid (17.09 s against 16.57 s) but loses on the fine one (16.95 s against
     /// 16.42 s). Given the winner's duration to beat, its run is abandoned within a few

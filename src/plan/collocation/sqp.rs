@@ -42,6 +42,11 @@ const RHO_MAX: f64 = 1e8;
 /// (viaduct) less QP work (interior-point iterations times KKT size), with the same legs.
 const SOC_MAX_VIOLATION: f64 = 0.1;
 
+/// Largest violation (m, rad, m/s) at which a stationary run is made feasible by
+/// `Nlp::restore` rather than by more SQP iterations, and the corrections it may take.
+const RESTORE_MAX_VIOLATION: f64 = 1e-4;
+const RESTORE_STEPS: usize = 3;
+
 /// Rejected steps in a row, with `rho` at its cap, after which a run is stalled.
 const STUCK_LIMIT: usize = 5;
 
@@ -349,6 +354,89 @@ impl Nlp<'_> {
         self.violation(&c, &self.clearances(z)).1
     }
 
+    /// The QP's right-hand side at `z`: `-c` (defects, terminal error), zero (fixed
+    /// variables), the clearances, zero (slacks), the distances to the bounds.
+    fn fill_b(
+        &self,
+        z: &[f64],
+        c: &[f64],
+        g: &[(f64, Vector3<f64>)],
+        bounds: &[(usize, bool)],
+        b: &mut [f64],
+    ) {
+        let m = self.n_eq();
+        for (i, ci) in c.iter().enumerate() {
+            b[i] = -ci;
+        }
+        let mut row = m;
+        for _ in &self.fixed {
+            b[row] = 0.0;
+            row += 1;
+        }
+        for (gi, _) in g {
+            b[row] = *gi;
+            row += 1;
+        }
+        for _ in 0..2 * self.terminal.len() + self.clearance.len() {
+            b[row] = 0.0;
+            row += 1;
+        }
+        for (i, upper) in bounds {
+            b[row] = if *upper {
+                (self.ub[*i] - z[*i]).max(0.0)
+            } else {
+                (z[*i] - self.lb[*i]).max(0.0)
+            };
+            row += 1;
+        }
+    }
+
+    /// Feasibility restoration at a stationary point that is nearly feasible: up to
+    /// `RESTORE_STEPS` least corrections in the variables' scaling (`Subproblem::correction`:
+    /// on the last QP's active set and the rows the correction would cross; A kept at `z`, a
+    /// chord iteration), each clamped to the bounds and required to halve the violation.
+    /// Instead of more QPs: near a solution of a problem with flat directions (S1's
+    /// horizontal path does not set its duration) a QP step moves along them by what the
+    /// QP's tolerance leaves undetermined, and its full step then fails the merit test on the
+    /// quadratic part of the defects (S1 in the piecewise wind, winding +1, fine grid: three
+    /// iterations and five QPs from a violation of 3.8e-6 at a residual of 5.6e-7). The
+    /// point, its violation and KKT residual (with the last multipliers) when it converges
+    /// (`tol_defect`, and `tol_kkt` unless the last step already met `tol_step`).
+    fn restore(
+        &self,
+        sub: &mut Subproblem,
+        z: &[f64],
+        bounds: &[(usize, bool)],
+        (y, nu): (&[f64], &[f64]),
+        by_step: bool,
+        s: &Settings,
+    ) -> Option<(Vec<f64>, f64, f64)> {
+        let metric: Vec<f64> = self.scale.iter().map(|v| 1.0 / (v * v)).collect();
+        let mut c = vec![0.0; self.n_eq()];
+        let mut last_violation = self.infeasibility(z);
+        let mut z = z.to_vec();
+        for _ in 0..RESTORE_STEPS {
+            let d = sub.correction(&metric)?;
+            z.iter_mut().zip(&d).for_each(|(zi, di)| *zi += di);
+            self.project(&mut z);
+            self.equalities(&z, &mut c);
+            let g = self.clearances(&z);
+            let viol = self.violation(&c, &g).1;
+            if viol <= s.tol_defect {
+                let mut a = Vec::new();
+                self.a_triplets(&z, &g, bounds, &mut a);
+                let kkt = self.kkt_residual(&z, &a, y, nu);
+                return (kkt <= s.tol_kkt || by_step).then_some((z, viol, kkt));
+            }
+            if viol > 0.5 * last_violation {
+                return None;
+            }
+            last_violation = viol;
+            self.fill_b(&z, &c, &g, bounds, &mut sub.b);
+        }
+        None
+    }
+
     /// Runs SQP from `z0` (projected on the bounds first).
     pub(crate) fn solve(&self, z0: Vec<f64>, s: &Settings) -> Result<Outcome, Failure> {
         let n = self.tr.n_vars();
@@ -442,30 +530,19 @@ impl Nlp<'_> {
             sub.q.fill(0.0);
             sub.q[self.tr.d_col()] = 1.0 / self.time_scale_s;
             sub.q[n..].fill(mu);
-            let b = &mut sub.b;
-            for (i, ci) in c.iter().enumerate() {
-                b[i] = -ci;
-            }
-            let mut row = m;
-            for _ in &self.fixed {
-                b[row] = 0.0;
-                row += 1;
-            }
-            for (gi, _) in &g {
-                b[row] = *gi;
-                row += 1;
-            }
-            for _ in 0..2 * nt + nc {
-                b[row] = 0.0;
-                row += 1;
-            }
-            for (i, upper) in &bounds {
-                b[row] = if *upper {
-                    (self.ub[*i] - z[*i]).max(0.0)
-                } else {
-                    (z[*i] - self.lb[*i]).max(0.0)
-                };
-                row += 1;
+            self.fill_b(&z, &c, &g, &bounds, &mut sub.b);
+            if it > 0 && stationary && viol_inf <= RESTORE_MAX_VIOLATION {
+                let by_step = last_step <= s.tol_step || last_decrease <= s.tol_step;
+                let restored = self.restore(sub, &z, &bounds, (&y, &nu), by_step, s);
+                if let Some((z_r, viol_r, kkt_r)) = restored {
+                    return Ok(Outcome {
+                        z: z_r,
+                        iterations: it,
+                        defect_residual: viol_r,
+                        kkt_residual: kkt_r,
+                    });
+                }
+                self.fill_b(&z, &c, &g, &bounds, &mut sub.b);
             }
             let step = match sub.solve() {
                 Ok(step) => step,
