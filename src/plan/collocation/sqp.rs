@@ -19,7 +19,9 @@
 //! - Converged when the defects and clearance violations are below `tol_defect` and either the
 //!   projected gradient of the Lagrangian (the KKT residual, in scaled variables) is below
 //!   `tol_kkt`, or the last step (scaled) or the merit decrease the last QP predicted is below
-//!   `tol_step` (the QP's own accuracy, ~1e-9, puts a floor under the KKT residual).
+//!   `tol_step` (the QP's own accuracy, ~1e-9, puts a floor under the KKT residual). A run
+//!   that is stationary but not yet feasible (violation up to `RESTORE_MAX_VIOLATION`) is
+//!   first made feasible by least corrections ([`Nlp::restore`]), without another QP.
 //! - Stopped early, as not converged: stalled at the proximal cap (`STUCK_LIMIT`), or at an
 //!   infeasible stationary point (`INFEASIBLE_STALL`); abandoned ([`Failure::Outclassed`])
 //!   when nearly converged above a duration another winding reaches.
