@@ -365,21 +365,29 @@ mod tests {
     use crate::wind::WindField;
     use nalgebra::Vector3;
 
+    /// `f` given S1 as one leg, in its own piecewise wind or in a constant one, with its
+    /// options.
+    fn with_s1<R>(constant_wind: Option<Vector3<f64>>, f: impl FnOnce(&Leg, &Options) -> R) -> R {
+        let m = s1();
+        let wind = constant_wind.map_or_else(|| WindField::new(&m.wind), WindField::constant);
+        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
+        let options = Options::for_mission(&m);
+        let missed = Mutex::new(Vec::new());
+        let leg = Leg::new(&problem, &options, None, &missed);
+        f(&leg, &options)
+    }
+
     /// S1 in its piecewise wind, winding 0, hypothesis 2 (the leg ends after the switch) on the
     /// coarse grid from the straight-line guess: the SQP lands on a minimiser of the violation
     /// (10.9, not zero) and used to run 24 iterations there, the last 15 at the penalty's cap
     /// with interior-point solves of 35-60 iterations; it now stops after `INFEASIBLE_STALL`.
     #[test]
     fn an_infeasible_stationary_point_is_left_early() {
-        let m = s1();
-        let wind = WindField::new(&m.wind);
-        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
-        let options = Options::for_mission(&m);
-        let missed = Mutex::new(Vec::new());
-        let leg = Leg::new(&problem, &options, None, &missed);
-        let (iterations, r) = leg.coarse(1, options.intervals / COARSE_DIVISOR, 0);
-        assert!(r.is_err(), "winding 0 is infeasible from this start");
-        assert!(iterations <= 15, "{iterations} iterations");
+        with_s1(None, |leg, options| {
+            let (iterations, r) = leg.coarse(1, options.intervals / COARSE_DIVISOR, 0);
+            assert!(r.is_err(), "winding 0 is infeasible from this start");
+            assert!(iterations <= 15, "{iterations} iterations");
+        });
     }
 
     /// S1 in its piecewise wind, winding +1, on the fine grid from its coarse optimum: at
@@ -390,29 +398,25 @@ mod tests {
     /// so does `tol_defect`).
     #[test]
     fn a_stationary_nearly_feasible_run_is_restored() {
-        let m = s1();
-        let wind = WindField::new(&m.wind);
-        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
-        let options = Options::for_mission(&m);
-        let missed = Mutex::new(Vec::new());
-        let leg = Leg::new(&problem, &options, None, &missed);
-        let start = match leg.coarse(1, options.intervals / COARSE_DIVISOR, 1).1 {
-            Ok((_, traj)) => traj,
-            Err(e) => panic!("coarse winding +1: {e}"),
-        };
-        let (iterations, r) = leg.fine(1, 1, Some(&start), WARM_RHO0, None);
-        match r {
-            Some(Ok(s)) => {
-                assert!((s.duration_s - 16.4205083).abs() < 1e-6, "{}", s.duration_s);
-                assert!(
-                    s.defect_residual <= options.tol_defect,
-                    "{}",
-                    s.defect_residual
-                );
+        with_s1(None, |leg, options| {
+            let start = match leg.coarse(1, options.intervals / COARSE_DIVISOR, 1).1 {
+                Ok((_, traj)) => traj,
+                Err(e) => panic!("coarse winding +1: {e}"),
+            };
+            let (iterations, r) = leg.fine(1, 1, Some(&start), WARM_RHO0, None);
+            match r {
+                Some(Ok(s)) => {
+                    assert!((s.duration_s - 16.4205083).abs() < 1e-6, "{}", s.duration_s);
+                    assert!(
+                        s.defect_residual <= options.tol_defect,
+                        "{}",
+                        s.defect_residual
+                    );
+                }
+                other => panic!("winding +1: {other:?}"),
             }
-            other => panic!("winding +1: {other:?}"),
-        }
-        assert!(iterations <= 5, "{iterations} iterations");
+            assert!(iterations <= 5, "{iterations} iterations");
+        });
     }
 
     /// S1 in a 0.3 m/s tailwind: winding +1 (a loop) is within the screening margin on the
@@ -422,36 +426,32 @@ mod tests {
     /// nothing.
     #[test]
     fn a_winding_that_cannot_win_is_abandoned() {
-        let m = s1();
-        let wind = WindField::constant(Vector3::new(0.3, 0.0, 0.0));
-        let problem = leg(&m, &m.limits, &wind, &m.obstacles);
-        let options = Options::for_mission(&m);
-        let missed = Mutex::new(Vec::new());
-        let leg = Leg::new(&problem, &options, None, &missed);
-        let n = options.intervals / COARSE_DIVISOR;
-        let start = |k| match leg.coarse(0, n, k).1 {
-            Ok((_, traj)) => traj,
-            Err(e) => panic!("coarse winding {k}: {e}"),
-        };
-        let (w0, w1) = (start(0), start(1));
-        let best = match leg.fine(0, 0, Some(&w0), WARM_RHO0, None).1 {
-            Some(Ok(s)) => s.duration_s,
-            other => panic!("winding 0: {other:?}"),
-        };
-        let beat = best * (1.0 + OUTCLASS_MARGIN);
-        let bar = Bar::new();
-        bar.set(beat);
-        let (abandoned_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, Some(&bar));
-        assert!(r.is_none(), "{r:?}");
-        let (converged_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, None);
-        match r {
-            Some(Ok(s)) => assert!(s.duration_s > beat, "{} against {beat}", s.duration_s),
-            other => panic!("winding 1: {other:?}"),
-        }
-        assert!(
-            abandoned_after < converged_after,
-            "{abandoned_after} against {converged_after}"
-        );
+        with_s1(Some(Vector3::new(0.3, 0.0, 0.0)), |leg, options| {
+            let n = options.intervals / COARSE_DIVISOR;
+            let start = |k| match leg.coarse(0, n, k).1 {
+                Ok((_, traj)) => traj,
+                Err(e) => panic!("coarse winding {k}: {e}"),
+            };
+            let (w0, w1) = (start(0), start(1));
+            let best = match leg.fine(0, 0, Some(&w0), WARM_RHO0, None).1 {
+                Some(Ok(s)) => s.duration_s,
+                other => panic!("winding 0: {other:?}"),
+            };
+            let beat = best * (1.0 + OUTCLASS_MARGIN);
+            let bar = Bar::new();
+            bar.set(beat);
+            let (abandoned_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, Some(&bar));
+            assert!(r.is_none(), "{r:?}");
+            let (converged_after, r) = leg.fine(0, 1, Some(&w1), WARM_RHO0, None);
+            match r {
+                Some(Ok(s)) => assert!(s.duration_s > beat, "{} against {beat}", s.duration_s),
+                other => panic!("winding 1: {other:?}"),
+            }
+            assert!(
+                abandoned_after < converged_after,
+                "{abandoned_after} against {converged_after}"
+            );
+        });
     }
 
     /// The first winding's bound (here 4 s) rules out the turns at least that long; the turns
