@@ -13,7 +13,9 @@
 //! zero-dropping off); q too, since the elastic penalty `mu` changes between
 //! iterations. Before clarabel, the QP is tried on the previous solution's active set
 //! ([`super::active_set`]): one factorisation instead of an interior-point solve when the
-//! set has not changed, and a solution only when it passes the QP's KKT conditions.
+//! set has not changed, and a solution only when it passes the QP's KKT conditions. On that
+//! set too, [`Subproblem::correction`] gives the least correction onto the linearised
+//! constraints that the SQP's feasibility restoration takes.
 
 use super::active_set::ActiveSet;
 use clarabel::algebra::CscMatrix;
@@ -196,9 +198,7 @@ impl Subproblem {
         }
         Ok(step)
     }
-}
 
-impl Subproblem {
     /// The least correction `d` in the metric `diag(metric)` (one entry per NLP variable, the
     /// first columns) that meets the current `b`'s equalities and the last QP's active rows,
     /// with the elastic slacks (the other columns) kept at zero ([`ActiveSet::project`]);
