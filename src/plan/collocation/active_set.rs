@@ -282,9 +282,7 @@ impl ActiveSet {
         }
         None
     }
-}
 
-impl ActiveSet {
     /// The correction of least `d'Md` (M diagonal, given as `metric` on P's sparsity: zero
     /// off the diagonal) that meets the linearised equalities and the active rows,
     /// `A_E d = b_E`, `A_W d = b_W`, and keeps the other rows `A_I d <= b_I`: Nocedal &
@@ -532,12 +530,14 @@ mod tests {
 
     /// The least correction in a diagonal metric against the closed form
     /// `d = M^-1 A_R' (A_R M^-1 A_R')^-1 b_R` over the equalities and active rows `R`, in
-    /// dense arithmetic (nalgebra's LU). These random systems are well conditioned; the
-    /// regularised solve is refined until its residual stops halving, so the two agree to
-    /// far better than the checks' `TOL` (1e-9 relative; measured: 1e-11).
+    /// dense arithmetic (nalgebra's LU); then, with one inactive row's bound moved inside the
+    /// correction, against the closed form with that row added. These random systems are well
+    /// conditioned; the regularised solve is refined until its residual stops halving, so the
+    /// two agree to far better than the checks' `TOL` (1e-9 relative; measured: 1e-11).
     #[test]
     fn the_correction_is_the_least_in_its_metric() {
         let mut rng = Rng(0x5eed_0011);
+        let mut crossed = 0;
         for trial in 0..20 {
             let (n, me) = (12 + trial % 7, 5 + trial % 4);
             let (p, a, _, b) = random_qp(&mut rng, n, me);
@@ -553,38 +553,69 @@ mod tests {
                     };
                 }
             }
+            let closed_form = |rows: &[usize], b: &[f64]| {
+                let mut ar = nalgebra::DMatrix::<f64>::zeros(rows.len(), n);
+                for c in 0..n {
+                    for k in a.csc.colptr[c]..a.csc.colptr[c + 1] {
+                        if let Some(r) = rows.iter().position(|&i| i == a.csc.rowval[k]) {
+                            ar[(r, c)] = a.csc.nzval[k];
+                        }
+                    }
+                }
+                let minv = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+                    n,
+                    weight.iter().map(|w| 1.0 / w),
+                ));
+                let br = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|&i| b[i]));
+                let gram = &ar * &minv * ar.transpose();
+                let lambda = gram.lu().solve(&br).expect("full row rank");
+                &minv * ar.transpose() * lambda
+            };
+            let agree = |d: &[f64], reference: &nalgebra::DVector<f64>, what: &str| {
+                for (j, v) in d.iter().enumerate() {
+                    assert!(
+                        (v - reference[j]).abs() <= TOL * (1.0 + reference[j].abs()),
+                        "trial {trial}, {what}: d[{j}] = {v} against {}",
+                        reference[j]
+                    );
+                }
+            };
             // Every other variable's upper bound active beyond the equalities' leading
             // (diagonally dominant, bidiagonal) columns `0..=me`, so that the active rows are
             // well conditioned (bounds on those columns can make them nearly dependent).
             let active: Vec<bool> = (0..2 * n).map(|w| w % 4 == 0 && w / 2 > me).collect();
             let mut set = ActiveSet::new(&p.csc, &a.csc, me, active.clone()).expect("symbolic");
             let rows: Vec<usize> = (0..a.csc.m).filter(|&i| i < me || active[i - me]).collect();
-            let mut ar = nalgebra::DMatrix::<f64>::zeros(rows.len(), n);
-            for c in 0..n {
-                for k in a.csc.colptr[c]..a.csc.colptr[c + 1] {
-                    if let Some(r) = rows.iter().position(|&i| i == a.csc.rowval[k]) {
-                        ar[(r, c)] = a.csc.nzval[k];
-                    }
-                }
-            }
-            let minv = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
-                n,
-                weight.iter().map(|w| 1.0 / w),
-            ));
-            let br = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|&i| b[i]));
-            let gram = &ar * &minv * ar.transpose();
-            let lambda = gram.lu().solve(&br).expect("full row rank");
-            let reference = &minv * ar.transpose() * lambda;
             let d = set
                 .project(&metric, &a.csc, &b)
                 .expect("the rows can be met");
-            for (j, v) in d.iter().enumerate() {
-                assert!(
-                    (v - reference[j]).abs() <= TOL * (1.0 + reference[j].abs()),
-                    "trial {trial}: d[{j}] = {v} against {}",
-                    reference[j]
-                );
+            agree(&d, &closed_form(&rows, &b), "given rows");
+            assert_eq!(set.active, active, "the active set is left as it was");
+            // An upper bound beyond the leading columns, not active, that the correction
+            // moves toward: put it halfway, so that the correction crosses it.
+            let Some(j) = (me + 1..n).find(|&j| !active[2 * j] && d[j] > 1e-3) else {
+                continue;
+            };
+            let row = me + 2 * j;
+            let mut b2 = b.clone();
+            b2[row] = 0.5 * d[j];
+            let mut rows2 = rows.clone();
+            rows2.push(row);
+            let expected = closed_form(&rows2, &b2);
+            // Only where adding that row alone is the answer (no other row crossed then).
+            let crosses_another = (0..n).any(|c| {
+                (expected[c] > b2[me + 2 * c] + 1e-9 && me + 2 * c != row)
+                    || -expected[c] > b2[me + 2 * c + 1] + 1e-9
+            });
+            if crosses_another {
+                continue;
             }
+            let d2 = set
+                .project(&metric, &a.csc, &b2)
+                .expect("the rows can be met");
+            agree(&d2, &expected, "a crossed row added");
+            crossed += 1;
         }
+        assert!(crossed >= 5, "only {crossed} trials crossed a row");
     }
 }
