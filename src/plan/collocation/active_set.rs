@@ -28,6 +28,9 @@
 //! sparsity is fixed, rows outside `W` keep their place with zero entries and a unit diagonal)
 //! with a static regularisation `+-REG` (as clarabel's own KKT solves), removed by iterative
 //! refinement against the unregularised system.
+//!
+//! The same factorisation, with a diagonal metric for P and no objective, gives the least
+//! correction onto the set's rows ([`ActiveSet::project`]): the SQP's feasibility restoration.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
