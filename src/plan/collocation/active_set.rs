@@ -139,6 +139,13 @@ impl ActiveSet {
         i < self.n_eq || self.active[i - self.n_eq]
     }
 
+    /// Whether the rows' values `ap` meet `b` to `tol` on every row of the set.
+    fn rows_met(&self, ap: &[f64], b: &[f64], tol: f64) -> bool {
+        (0..self.m)
+            .filter(|&i| self.is_active(i))
+            .all(|i| (ap[i] - b[i]).abs() <= tol)
+    }
+
     /// Factors the saddle-point matrix of the current active set (regularised).
     fn factor(&mut self, p: &CscMatrix<f64>, a: &CscMatrix<f64>) -> bool {
         for j in 0..self.n {
@@ -219,7 +226,7 @@ impl ActiveSet {
         let mut last = f64::INFINITY;
         for _ in 0..REFINE_STEPS {
             self.residual(p, a, &rhs, &x, &mut r);
-            let norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let norm = max_abs(&r);
             if !norm.is_finite() || norm >= 0.5 * last {
                 break;
             }
@@ -241,8 +248,7 @@ impl ActiveSet {
         b: &[f64],
     ) -> Option<Solved> {
         let n = self.n;
-        let inf = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        let tol_p = TOL * (1.0 + inf(b));
+        let tol_p = TOL * (1.0 + max_abs(b));
         for _ in 0..=MAX_CORRECTIONS {
             let x = self.saddle_point(p, a, q, b)?;
             let (xp, z) = x.split_at(n);
@@ -257,12 +263,9 @@ impl ActiveSet {
                     ap[i] += v * xp[c];
                 }
             }
-            let tol_d = TOL * (1.0 + inf(q).max(inf(z)));
-            let stationary = inf(&grad) <= tol_d;
-            let equalities = (0..self.m)
-                .filter(|&i| self.is_active(i))
-                .all(|i| (ap[i] - b[i]).abs() <= tol_p);
-            if !stationary || !equalities {
+            let tol_d = TOL * (1.0 + max_abs(q).max(max_abs(z)));
+            let stationary = max_abs(&grad) <= tol_d;
+            if !stationary || !self.rows_met(&ap, b, tol_p) {
                 return None;
             }
             let mut changed = false;
@@ -302,7 +305,7 @@ impl ActiveSet {
     ) -> Option<Vec<f64>> {
         let n = self.n;
         let saved = self.active.clone();
-        let tol_p = TOL * (1.0 + b.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+        let tol_p = TOL * (1.0 + max_abs(b));
         let mut out = None;
         for _ in 0..=MAX_CORRECTIONS {
             let Some(x) = self.saddle_point(metric, a, &vec![0.0; n], b) else {
@@ -314,10 +317,7 @@ impl ActiveSet {
                     ap[a.rowval[k]] += a.nzval[k] * xc;
                 }
             }
-            let met = (0..self.m)
-                .filter(|&i| self.is_active(i))
-                .all(|i| (ap[i] - b[i]).abs() <= tol_p);
-            if !met {
+            if !self.rows_met(&ap, b, tol_p) {
                 break;
             }
             let mut added = false;
@@ -337,6 +337,11 @@ impl ActiveSet {
         self.active = saved;
         out
     }
+}
+
+/// `max_i |v_i|` (0 for an empty slice).
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
 /// `out += alpha P x`, P symmetric given by its upper triangle.

@@ -72,6 +72,8 @@ pub(crate) struct Rows {
     pub defects: usize,
     pub fixed: usize,
     pub clearance: usize,
+    /// The elastic slacks' rows `-s <= 0` first (one per slack column, in column order: the
+    /// slacks are the columns after the NLP's variables), then the variables' bounds.
     pub bounds: usize,
 }
 
@@ -212,25 +214,11 @@ impl Subproblem {
                 m.nzval[k] = if diagonal { metric[j] } else { 0.0 };
             }
         }
-        // The slacks' own rows (`-s <= 0`, every entry in a slack column) join the set.
-        let a = &self.a.csc;
-        let mut on_slack = vec![0_usize; a.m];
-        let mut entries = vec![0_usize; a.m];
-        for c in 0..a.n {
-            for k in a.colptr[c]..a.colptr[c + 1] {
-                entries[a.rowval[k]] += 1;
-                if c >= metric.len() {
-                    on_slack[a.rowval[k]] += 1;
-                }
-            }
-        }
-        let n_eq = self.rows.defects + self.rows.fixed;
+        // The slacks' own rows (`Rows::bounds`) join the set.
+        let slack_rows = self.rows.clearance..self.rows.clearance + (m.n - metric.len());
         let saved = set.active.clone();
-        for (w, active) in set.active.iter_mut().enumerate() {
-            let i = n_eq + w;
-            *active |= entries[i] > 0 && on_slack[i] == entries[i];
-        }
-        let d = set.project(&m, a, &self.b);
+        set.active[slack_rows].fill(true);
+        let d = set.project(&m, &self.a.csc, &self.b);
         set.active = saved;
         d
     }

@@ -416,9 +416,14 @@ impl Nlp<'_> {
         let metric: Vec<f64> = self.scale.iter().map(|v| 1.0 / (v * v)).collect();
         let mut c = vec![0.0; self.n_eq()];
         let mut last_violation = self.infeasibility(z);
+        // The corrections move `b` to each corrected point; the QP that follows a failed
+        // restoration needs it at `z` again.
+        let b_at_z = sub.b.clone();
         let mut z = z.to_vec();
         for _ in 0..RESTORE_STEPS {
-            let d = sub.correction(&metric)?;
+            let Some(d) = sub.correction(&metric) else {
+                break;
+            };
             z.iter_mut().zip(&d).for_each(|(zi, di)| *zi += di);
             self.project(&mut z);
             self.equalities(&z, &mut c);
@@ -428,14 +433,18 @@ impl Nlp<'_> {
                 let mut a = Vec::new();
                 self.a_triplets(&z, &g, bounds, &mut a);
                 let kkt = self.kkt_residual(&z, &a, y, nu);
-                return (kkt <= s.tol_kkt || by_step).then_some((z, viol, kkt));
+                if kkt <= s.tol_kkt || by_step {
+                    return Some((z, viol, kkt));
+                }
+                break;
             }
             if viol > 0.5 * last_violation {
-                return None;
+                break;
             }
             last_violation = viol;
             self.fill_b(&z, &c, &g, bounds, &mut sub.b);
         }
+        sub.b = b_at_z;
         None
     }
 
@@ -489,8 +498,8 @@ impl Nlp<'_> {
                 defect_residual: viol_inf,
                 kkt_residual: kkt,
             };
-            let stationary =
-                kkt <= s.tol_kkt || last_step <= s.tol_step || last_decrease <= s.tol_step;
+            let by_step = last_step <= s.tol_step || last_decrease <= s.tol_step;
+            let stationary = kkt <= s.tol_kkt || by_step;
             if it > 0 && viol_inf <= s.tol_defect && stationary {
                 return Ok(outcome);
             }
@@ -534,7 +543,6 @@ impl Nlp<'_> {
             sub.q[n..].fill(mu);
             self.fill_b(&z, &c, &g, &bounds, &mut sub.b);
             if it > 0 && stationary && viol_inf <= RESTORE_MAX_VIOLATION {
-                let by_step = last_step <= s.tol_step || last_decrease <= s.tol_step;
                 let restored = self.restore(sub, &z, &bounds, (&y, &nu), by_step, s);
                 if let Some((z_r, viol_r, kkt_r)) = restored {
                     return Ok(Outcome {
@@ -544,7 +552,6 @@ impl Nlp<'_> {
                         kkt_residual: kkt_r,
                     });
                 }
-                self.fill_b(&z, &c, &g, &bounds, &mut sub.b);
             }
             let step = match sub.solve() {
                 Ok(step) => step,
