@@ -21,7 +21,9 @@
 //! to the vehicle's heading ([`ErrorFrame::Heading`]): the airship's linearisation is
 //! equivariant under rotations about the vertical too (only its position rows depend on chi),
 //! and then `delta = chi - chi_op` moves at the vehicle's `chi'`, so `dL/d(delta)` multiplies
-//! `d2[chi]` in psi0 and joins `g2`'s chi entry in the wind term. `U` is clamped to the rate
+//! `d2[chi]` in psi0 and joins `g2`'s chi entry in the wind term. (The kinematic law holds
+//! delta instead: there chi is a control, and the min-norm step would turn the frame; here it
+//! is a state.) `U` is clamped to the rate
 //! limits and to the first-order barrier that keeps T, sigma and alpha in their ranges
 //! ([`Envelope`]'s barrier).
 
@@ -80,6 +82,11 @@ impl AirshipRclf {
             dl_ddelta,
             lyapunov,
         } = heading_frame(&self.p, &e, delta);
+        // L depends on the heading through delta in the heading frame only.
+        let dl_ddelta = match self.frame {
+            ErrorFrame::Fixed => 0.0,
+            ErrorFrame::Heading => dl_ddelta,
+        };
         // f0(X) + f2 W_k: the model's derivative without control (4.39).
         let d = self.model.derivative(x, &Control::zeros(), known);
         let drift: f64 = (0..6).map(|i| g[i] * (d[i] - reference.rate[i])).sum();

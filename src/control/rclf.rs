@@ -28,10 +28,10 @@
 //!
 //! Three more extensions (derived in `docs/control.md`): the known (forecast) wind `W_k` is fed
 //! forward (`V_air + W_k` in psi0, and the reference's gamma, chi, V taken through the air),
-//! `w_max` then bounding only the unknown rest; P may be rotated to the vehicle's heading
-//! ([`ErrorFrame::Heading`], exact for the kinematic linearisation), which adds `dL/d(delta)` to
-//! psi1's heading component; the path angle and speed are kept inside their limits
-//! ([`Envelope`]).
+//! `w_max` then bounding only the unknown rest; P may be scheduled on the vehicle's heading
+//! ([`ErrorFrame::Heading`]: rotated to it, exact for the kinematic linearisation, and held
+//! fixed within each evaluation, so the law never turns merely to re-frame the error); the path
+//! angle and speed are kept inside their limits ([`Envelope`]).
 
 use crate::model::kinematic::RateLimits;
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -227,7 +227,13 @@ pub enum ErrorFrame {
     /// `L = 1/2 e'Pe` with P as solved at the operating point: the thesis's law (4.25, 4.30).
     Fixed,
     /// P rotated about the vertical from the operating point's heading to the vehicle's
-    /// (module doc): the default.
+    /// (module doc): the default. The kinematic law schedules P on the heading: the rotation
+    /// `delta` is held at its value of the evaluation, and `L' <= -phi_v` holds at that
+    /// `delta`. Differentiating L through `delta` as well would put `dL/d(delta)` into psi1's
+    /// heading component, and the min-norm step would then lower L by turning the frame (P
+    /// weighs along- and cross-track error differently) instead of closing the error: under the
+    /// line scenario's second gust the vehicle flew a full extra loop (docs/control.md). The
+    /// airship law differentiates it, since there the heading is not a control.
     #[default]
     Heading,
 }
@@ -245,39 +251,23 @@ impl KinematicRclf {
         let r = &reference.state;
         let active = self.schedule.active(r[3], r[4], r[5])?;
         let point = &self.schedule.points[active];
-        // The reference's path angle, heading and speed through the air: the ones whose ground
-        // velocity is the reference's in the known wind (when that is a real airspeed). Errors
-        // against them vanish where the vehicle flies the reference in that wind.
-        let mut r = *r;
-        let air = reference.ground_velocity_mps - known_wind_mps;
-        let air_speed = air.norm();
-        if air_speed > 1e-3 && known_wind_mps.norm() > 0.0 {
-            r[3] = (air.z / air_speed).clamp(-1.0, 1.0).asin();
-            r[4] = r[4] + wrap_angle(air.y.atan2(air.x) - r[4]);
-            r[5] = air_speed;
-        }
-        let mut e = x - r;
-        e[4] = wrap_angle(e[4]);
+        let e = tracking_error(x, reference, known_wind_mps);
         // The quadratic form: `P` as solved (Fixed), or rotated to the vehicle's heading
-        // (Heading, module doc): `L = 1/2 e~' P e~` with `e~ = T(delta)' e`.
-        let delta = match self.frame {
-            ErrorFrame::Fixed => 0.0,
-            ErrorFrame::Heading => wrap_angle(x[4] - point.heading_rad),
-        };
+        // (Heading, module doc): `L = 1/2 e~' P e~` with `e~ = T(delta)' e`, delta held.
+        let delta = self.frame_rotation(x, point);
         let HeadingFrame {
             gradient: grad,
-            dl_ddelta,
             lyapunov,
+            ..
         } = heading_frame(&point.p, &e, delta);
         let g_p = Vector3::new(grad[0], grad[1], grad[2]);
-        let g_u = Vector3::new(grad[3], grad[4] + dl_ddelta, grad[5]);
+        let g_u = Vector3::new(grad[3], grad[4], grad[5]);
         let (sg, cg) = x[3].sin_cos();
         let (sc, cc) = x[4].sin_cos();
         let v_air = Vector3::new(cc * cg, sc * cg, sg) * x[5];
         let phi_v: f64 = (0..6).map(|i| self.m_diag[i] * e[i] * e[i]).sum();
         // Thesis (4.23) with psi0, psi1 of (4.30) extended to a moving reference (module doc).
         let psi0 = g_p.dot(&(v_air + known_wind_mps - reference.ground_velocity_mps))
-            + dl_ddelta * reference.rates[1]
             + self.wind_bound_mps * g_p.norm()
             + phi_v;
         let norm2 = g_u.norm_squared();
@@ -302,6 +292,37 @@ impl KinematicRclf {
             lyapunov,
         })
     }
+
+    /// `delta`, the rotation of P from the operating point's heading to the vehicle's (0 in the
+    /// fixed frame).
+    fn frame_rotation(&self, x: &SVector<f64, 6>, point: &ScheduledGain) -> f64 {
+        match self.frame {
+            ErrorFrame::Fixed => 0.0,
+            ErrorFrame::Heading => wrap_angle(x[4] - point.heading_rad),
+        }
+    }
+}
+
+/// `e = X - X_ref` with the heading error wrapped, against the reference's path angle, heading
+/// and speed through the air: the ones whose ground velocity is the reference's in the known
+/// wind (when that is a real airspeed). The error vanishes where the vehicle flies the
+/// reference in that wind.
+fn tracking_error(
+    x: &SVector<f64, 6>,
+    reference: &Reference,
+    known_wind_mps: &Vector3<f64>,
+) -> SVector<f64, 6> {
+    let mut r = reference.state;
+    let air = reference.ground_velocity_mps - known_wind_mps;
+    let air_speed = air.norm();
+    if air_speed > 1e-3 && known_wind_mps.norm() > 0.0 {
+        r[3] = (air.z / air_speed).clamp(-1.0, 1.0).asin();
+        r[4] = r[4] + wrap_angle(air.y.atan2(air.x) - r[4]);
+        r[5] = air_speed;
+    }
+    let mut e = x - r;
+    e[4] = wrap_angle(e[4]);
+    e
 }
 
 /// `L = 1/2 e~' P e~` with `e~ = T(delta)' e`, T the rotation by `delta` of the (x, y) rows

@@ -94,18 +94,70 @@ fn fly(mission: &Mission, step_s: f64) -> Flight {
 
 /// Largest relative error on x, y, z over `[from_s, to_s]` (module doc).
 fn relative_errors(f: &Flight, from_s: f64, to_s: f64) -> [f64; 3] {
+    largest_relative(f, from_s, to_s, |t, x| {
+        let r = f.reference.at(t).state;
+        [x[0] - r[0], x[1] - r[1], x[2] - r[2]]
+    })
+}
+
+/// Largest `|error_i(t, x)| / max_{t' <= t} |p_ref,i(t')|` over the trace's samples in
+/// `[from_s, to_s]`, for a position error the closure gives at each sample.
+fn largest_relative(
+    f: &Flight,
+    from_s: f64,
+    to_s: f64,
+    error: impl Fn(f64, &SVector<f64, 6>) -> [f64; 3],
+) -> [f64; 3] {
     let mut reached = [0.0f64; 3];
     let mut worst = [0.0f64; 3];
     for (t, x) in f.trace.t_s.iter().zip(&f.trace.x) {
         let r = f.reference.at(*t).state;
+        let inside = *t >= from_s && *t <= to_s;
+        let e = if inside { error(*t, x) } else { [0.0; 3] };
         for k in 0..3 {
             reached[k] = reached[k].max(r[k].abs());
-            if *t >= from_s && *t <= to_s && reached[k] > 0.0 {
-                worst[k] = worst[k].max((x[k] - r[k]).abs() / reached[k]);
+            if inside && reached[k] > 0.0 {
+                worst[k] = worst[k].max(e[k].abs() / reached[k]);
             }
         }
     }
     worst
+}
+
+/// The relative error on x, y, z at which the law's sliding surface holds the path angle,
+/// heading and speed the true wind needs, largest over `[from_s, to_s]` (docs/control.md, "Why
+/// curved x stays above 2 %").
+///
+/// The law saturates its rates towards `psi1 = grad_u L = 0`, where `e_u = -K e~_p` with
+/// `K = P_uu^-1 P_up` (P of the active operating point, `e~_p` the position error in the frame
+/// rotated to the vehicle's heading). The position error stops growing only when the vehicle
+/// flies the air velocity the true wind needs, i.e. when `e_u` is the difference `du` between
+/// that air velocity's (gamma, chi, V) and the known-wind reference's: at `e~_p = -K^-1 du`.
+/// The gusts last 60 s against closed-loop time constants of 1-4 s (the poles of `-A_pu K`), so
+/// the error follows this quasi-static value.
+fn sliding_surface_errors(f: &Flight, field: &WindField, from_s: f64, to_s: f64) -> [f64; 3] {
+    let air_angles = |v: Vector3<f64>| {
+        let speed = v.norm();
+        Vector3::new((v.z / speed).asin(), v.y.atan2(v.x), speed)
+    };
+    largest_relative(f, from_s, to_s, |t, x| {
+        let r = f.reference.at(t);
+        let p = Vector3::new(x[0], x[1], x[2]);
+        let need = air_angles(r.ground_velocity_mps - field.truth_sample(t, &p).velocity_mps);
+        let known = air_angles(r.ground_velocity_mps - field.forecast(t, &p));
+        let mut du = need - known;
+        du.y = missionc::control::rclf::wrap_angle(du.y);
+        let s = &f.law.schedule;
+        let active = s.active(r.state[3], r.state[4], r.state[5]);
+        let point = &s.points[active.expect("a point")];
+        let p_uu = point.p.fixed_view::<3, 3>(3, 3).into_owned();
+        let p_up = point.p.fixed_view::<3, 3>(3, 0).into_owned();
+        let k = p_uu.try_inverse().expect("P > 0") * p_up;
+        let e = -(k.try_inverse().expect("P_up is regular at these points") * du);
+        // Back from the frame of the heading the vehicle then flies.
+        let (sd, cd) = (need.y - point.heading_rad).sin_cos();
+        [cd * e[0] - sd * e[1], sd * e[0] + cd * e[1], e[2]]
+    })
 }
 
 fn percent(e: [f64; 3]) -> String {
@@ -151,13 +203,11 @@ fn line_form_scenario() {
         );
         for (axis, (b, g)) in ["x", "y", "z"].iter().zip(before.iter().zip(gusts)) {
             assert!(*b < 0.005, "{axis} before the gusts: {}", percent(before));
-            // The issue asks for 2 % on every axis; x reaches 1.8-2.0 % under the second gust
-            // at steps of 0.01-0.05 s (0.9 % at 0.1 s: the loop it flies there is sensitive to
-            // the step; docs/control.md): bounded at 2.5 % so a regression still fails, issue 4
-            // stays open on it.
-            let bound = if *axis == "x" { 0.025 } else { 0.02 };
+            // The issue asks for 2 % on every axis; measured 0.60-0.72 % at every step. 1 %
+            // catches the extra loop of a law that differentiates L through the frame's
+            // rotation (x 0.9-2.0 %, ErrorFrame::Heading's doc).
             assert!(
-                g < bound,
+                g < 0.01,
                 "{axis} with the gusts at {step} s: {}",
                 percent(gusts)
             );
@@ -201,13 +251,15 @@ fn curved_form_scenario() {
         let turn = relative_errors(&f, 100.0, 600.0);
         let step_window = relative_errors(&f, 600.0, 700.0);
         let g2 = relative_errors(&f, 700.0, 1200.0);
+        let g2_surface = sliding_surface_errors(&f, &WindField::new(&m.wind), 700.0, 1200.0);
         eprintln!(
             "curved-form, control step {step} s: 100-600 s (G1) {}; 600-700 s (reference \
-             step) {}; 700-1200 s (G2) {} (thesis, with the gusts: about 1.5, 0.55, 1.65 %); \
-             switches at {:?}",
+             step) {}; 700-1200 s (G2) {} (thesis, with the gusts: about 1.5, 0.55, 1.65 %), \
+             on the sliding surface {}; switches at {:?}",
             percent(turn),
             percent(step_window),
             percent(g2),
+            percent(g2_surface),
             switches
         );
         // The speed step's lag is at least 14.3 m (above; 1 % slack for the bound's rounding)
@@ -219,16 +271,25 @@ fn curved_form_scenario() {
             percent(step_window)
         );
         for (axis, (a, b)) in ["x", "y", "z"].iter().zip(turn.iter().zip(g2)) {
-            // As in the line scenario: 2 % asked, x reaches 2.24-2.30 % under the second gust
-            // at every step (docs/control.md).
-            let bound = if *axis == "x" { 0.025 } else { 0.02 };
             assert!(
                 *a < 0.02,
                 "{axis} in the turn at {step} s: {}",
                 percent(turn)
             );
+            // 2 % asked. Under G2, x stays where the thesis's P puts the sliding surface for the
+            // heading G2 needs (2.26 %, checked below; docs/control.md): bounded at 2.5 %, issue
+            // 4 stays open on it.
+            let bound = if *axis == "x" { 0.025 } else { 0.02 };
             assert!(b < bound, "{axis} under G2 at {step} s: {}", percent(g2));
         }
+        // Measured 0.96 times the sliding surface's x error at every step. 5 %: the
+        // quasi-static value ignores the lag behind a gust that changes over seconds.
+        assert!(
+            (g2[0] / g2_surface[0] - 1.0).abs() < 0.05,
+            "x under G2 at {step} s: {}, sliding surface {}",
+            percent(g2),
+            percent(g2_surface)
+        );
     }
 }
 

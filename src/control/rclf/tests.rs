@@ -171,46 +171,81 @@ fn the_output_always_respects_the_limits() {
 #[test]
 fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
     // Near the reference the control stays within the limits, and the min-norm law gives
-    // L' <= -phi_v for any wind within w_max of the known one (thesis 4.8), in either frame.
-    // L' is measured independently of the law's algebra: a central difference of the law's
-    // own L along the closed-loop motion of the state and of the reference.
+    // L' <= -phi_v for any wind within w_max of the known one (thesis 4.8), in either frame; in
+    // the heading frame at the evaluation's rotation delta, held (ErrorFrame::Heading).
+    // L' is measured independently of the law's algebra: a central difference of L along the
+    // closed-loop motion of the state and of the reference.
+    let op = (15f64.to_radians(), 60f64.to_radians(), 13.0);
+    // The reference on the operating point, then 30 deg off it with a diagonal position error:
+    // there P's different along- and cross-track weights make L depend on delta
+    // (dL/d(delta) ~ (P11 - P22) e~x e~y), and a law that turned to lower L through delta too
+    // would miss the bound at held delta.
+    let cases = [
+        (op.1, [0.3, 0.0, -0.2]),
+        (op.1 + 30f64.to_radians(), [0.2, 0.25, -0.1]),
+    ];
     for frame in [ErrorFrame::Fixed, ErrorFrame::Heading] {
-        let mut law = law(&[(15f64.to_radians(), 60f64.to_radians(), 13.0)], 1e3);
+        let mut law = law(&[op], 1e3);
         law.frame = frame;
-        let (gamma, chi) = (15f64.to_radians(), 60f64.to_radians());
-        let t = 50.0;
-        let reference = line_reference(t, gamma, chi, 13.0);
-        let model = Kinematic {
-            limits: table_4_1(),
+        // The fixed frame's P is the operating point's: only the first case is near it.
+        let cases = if frame == ErrorFrame::Fixed {
+            &cases[..1]
+        } else {
+            &cases[..]
         };
-        let mut x = reference.state;
-        x[0] += 0.3;
-        x[2] -= 0.2;
-        x[4] += 0.001;
-        for known in [Vector3::zeros(), Vector3::new(0.5, -0.3, 0.1)] {
-            let out = law.control(&x, &reference, &known).expect("one point");
-            for w in [
-                Vector3::zeros(),
-                Vector3::new(1.5, 0.0, 0.0),
-                Vector3::new(0.0, -0.9, 1.2),
-            ] {
-                let wind = WindSample::steady(known + w);
-                let dx = model.derivative(&x, &out.control, &wind);
-                let l = |h: f64| {
-                    let r = line_reference(t + h, gamma, chi, 13.0);
-                    law.control(&(x + dx * h), &r, &known)
-                        .expect("one point")
-                        .lyapunov
-                };
-                let h = 1e-4;
-                let l_dot = (l(h) - l(-h)) / (2.0 * h);
-                // The difference's error is ~ |L'''| h^2 / 6 with L''' ~ 1e3 here: ~1e-6.
+        for &(chi, dp) in cases {
+            let gamma = op.0;
+            let t = 50.0;
+            let reference = line_reference(t, gamma, chi, 13.0);
+            let model = Kinematic {
+                limits: table_4_1(),
+            };
+            let point = &law.schedule.points[0];
+            for known in [Vector3::zeros(), Vector3::new(0.5, -0.3, 0.1)] {
+                // Off the reference by dp and 0.001 rad of heading, flying the air-relative
+                // reference's path angle and speed (e_u otherwise saturates the law: M).
+                let mut x = reference.state - tracking_error(&reference.state, &reference, &known);
+                for k in 0..3 {
+                    x[k] += dp[k];
+                }
+                x[4] += 0.001;
+                let delta = law.frame_rotation(&x, point);
+                // The worst admissible wind, along grad_p L: there the bound is an equality.
+                let g = heading_frame(&point.p, &tracking_error(&x, &reference, &known), delta)
+                    .gradient;
+                let worst = Vector3::new(g[0], g[1], g[2]).normalize() * law.wind_bound_mps;
+                let out = law.control(&x, &reference, &known).expect("one point");
+                let l = &law.limits;
                 assert!(
-                    l_dot <= -out.phi_v + 1e-5 * (1.0 + out.phi_v),
-                    "{frame:?}, known {known}, w {w}: L' = {l_dot}, -phi_v = {}",
-                    -out.phi_v
+                    out.control[0].abs() < l.climb_rate_radps.1
+                        && out.control[1].abs() < l.turn_rate_radps.1
+                        && out.control[2].abs() < l.accel_mps2.1,
+                    "{frame:?}, chi {chi}, known {known}: saturated at {:?}",
+                    out.control.as_slice()
                 );
-                assert!(out.phi_v > 0.0);
+                for w in [
+                    Vector3::zeros(),
+                    Vector3::new(1.5, 0.0, 0.0),
+                    Vector3::new(0.0, -0.9, 1.2),
+                    worst,
+                ] {
+                    let wind = WindSample::steady(known + w);
+                    let dx = model.derivative(&x, &out.control, &wind);
+                    let l = |h: f64| {
+                        let r = line_reference(t + h, gamma, chi, 13.0);
+                        let e = tracking_error(&(x + dx * h), &r, &known);
+                        heading_frame(&point.p, &e, delta).lyapunov
+                    };
+                    let h = 1e-4;
+                    let l_dot = (l(h) - l(-h)) / (2.0 * h);
+                    // The difference's error is ~ |L'''| h^2 / 6 with L''' ~ 1e3 here: ~1e-6.
+                    assert!(
+                        l_dot <= -out.phi_v + 1e-5 * (1.0 + out.phi_v),
+                        "{frame:?}, chi {chi}, known {known}, w {w}: L' = {l_dot}, -phi_v = {}",
+                        -out.phi_v
+                    );
+                    assert!(out.phi_v > 0.0);
+                }
             }
         }
     }
