@@ -277,8 +277,8 @@ fn curved_form_scenario() {
                 percent(turn)
             );
             // 2 % asked. Under G2, x stays where the thesis's P puts the sliding surface for the
-            // heading G2 needs (2.26 %, checked below; docs/control.md): bounded at 2.5 %, issue
-            // 4 stays open on it.
+            // heading G2 needs (2.26 %, checked below; docs/control.md): bounded at 2.5 %, the
+            // one figure of issue 4 not met.
             let bound = if *axis == "x" { 0.025 } else { 0.02 };
             assert!(b < bound, "{axis} under G2 at {step} s: {}", percent(g2));
         }

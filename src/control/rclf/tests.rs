@@ -202,8 +202,9 @@ fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
             };
             let point = &law.schedule.points[0];
             for known in [Vector3::zeros(), Vector3::new(0.5, -0.3, 0.1)] {
-                // Off the reference by dp and 0.001 rad of heading, flying the air-relative
-                // reference's path angle and speed (e_u otherwise saturates the law: M).
+                // Off the reference by dp and 0.001 rad of heading, at the air-relative
+                // reference's path angle and speed (an error there, weighted by M, would
+                // saturate the law).
                 let mut x = reference.state - tracking_error(&reference.state, &reference, &known);
                 for k in 0..3 {
                     x[k] += dp[k];
@@ -215,11 +216,11 @@ fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
                     .gradient;
                 let worst = Vector3::new(g[0], g[1], g[2]).normalize() * law.wind_bound_mps;
                 let out = law.control(&x, &reference, &known).expect("one point");
-                let l = &law.limits;
+                let lim = &law.limits;
                 assert!(
-                    out.control[0].abs() < l.climb_rate_radps.1
-                        && out.control[1].abs() < l.turn_rate_radps.1
-                        && out.control[2].abs() < l.accel_mps2.1,
+                    out.control[0].abs() < lim.climb_rate_radps.1
+                        && out.control[1].abs() < lim.turn_rate_radps.1
+                        && out.control[2].abs() < lim.accel_mps2.1,
                     "{frame:?}, chi {chi}, known {known}: saturated at {:?}",
                     out.control.as_slice()
                 );
