@@ -73,10 +73,7 @@ impl AirshipRclf {
     ) -> AirshipLawOutput {
         let mut e = x - reference.state;
         e[CHI] = wrap_angle(e[CHI]);
-        let delta = match self.frame {
-            ErrorFrame::Fixed => 0.0,
-            ErrorFrame::Heading => wrap_angle(x[CHI] - self.operating_heading_rad),
-        };
+        let delta = self.frame.rotation(x[CHI], self.operating_heading_rad);
         let HeadingFrame {
             gradient: g,
             dl_ddelta,

@@ -238,6 +238,17 @@ pub enum ErrorFrame {
     Heading,
 }
 
+impl ErrorFrame {
+    /// `delta`, the rotation of P from the operating point's heading to the vehicle's (0 in the
+    /// fixed frame).
+    pub(crate) fn rotation(self, heading_rad: f64, operating_heading_rad: f64) -> f64 {
+        match self {
+            ErrorFrame::Fixed => 0.0,
+            ErrorFrame::Heading => wrap_angle(heading_rad - operating_heading_rad),
+        }
+    }
+}
+
 impl KinematicRclf {
     /// The control for state `x` tracking `reference`, with `known_wind_mps` the wind the law
     /// is told (the forecast at the vehicle: fed forward; [`Self::wind_bound_mps`] bounds the
@@ -254,7 +265,7 @@ impl KinematicRclf {
         let e = tracking_error(x, reference, known_wind_mps);
         // The quadratic form: `P` as solved (Fixed), or rotated to the vehicle's heading
         // (Heading, module doc): `L = 1/2 e~' P e~` with `e~ = T(delta)' e`, delta held.
-        let delta = self.frame_rotation(x, point);
+        let delta = self.frame.rotation(x[4], point.heading_rad);
         let HeadingFrame {
             gradient: grad,
             lyapunov,
@@ -291,15 +302,6 @@ impl KinematicRclf {
             active,
             lyapunov,
         })
-    }
-
-    /// `delta`, the rotation of P from the operating point's heading to the vehicle's (0 in the
-    /// fixed frame).
-    fn frame_rotation(&self, x: &SVector<f64, 6>, point: &ScheduledGain) -> f64 {
-        match self.frame {
-            ErrorFrame::Fixed => 0.0,
-            ErrorFrame::Heading => wrap_angle(x[4] - point.heading_rad),
-        }
     }
 }
 

@@ -7,7 +7,7 @@
 //! coordinate replaced by the largest one the reference has reached so far, which is the same
 //! on a line flown away from the origin and stays defined where a circle crosses an axis.
 
-use missionc::control::rclf::KinematicRclf;
+use missionc::control::rclf::{KinematicRclf, Reference};
 use missionc::control::synthesis::kinematic_law;
 use missionc::ir::{Mission, Task};
 use missionc::model::kinematic::{Kinematic, RateLimits};
@@ -94,28 +94,28 @@ fn fly(mission: &Mission, step_s: f64) -> Flight {
 
 /// Largest relative error on x, y, z over `[from_s, to_s]` (module doc).
 fn relative_errors(f: &Flight, from_s: f64, to_s: f64) -> [f64; 3] {
-    largest_relative(f, from_s, to_s, |t, x| {
-        let r = f.reference.at(t).state;
-        [x[0] - r[0], x[1] - r[1], x[2] - r[2]]
+    largest_relative(f, from_s, to_s, |_, x, r| {
+        [x[0] - r.state[0], x[1] - r.state[1], x[2] - r.state[2]]
     })
 }
 
 /// Largest `|error_i(t, x)| / max_{t' <= t} |p_ref,i(t')|` over the trace's samples in
-/// `[from_s, to_s]`, for a position error the closure gives at each sample.
+/// `[from_s, to_s]`, for a position error the closure gives at each sample (time, state and the
+/// reference there).
 fn largest_relative(
     f: &Flight,
     from_s: f64,
     to_s: f64,
-    error: impl Fn(f64, &SVector<f64, 6>) -> [f64; 3],
+    error: impl Fn(f64, &SVector<f64, 6>, &Reference) -> [f64; 3],
 ) -> [f64; 3] {
     let mut reached = [0.0f64; 3];
     let mut worst = [0.0f64; 3];
     for (t, x) in f.trace.t_s.iter().zip(&f.trace.x) {
-        let r = f.reference.at(*t).state;
+        let r = f.reference.at(*t);
         let inside = *t >= from_s && *t <= to_s;
-        let e = if inside { error(*t, x) } else { [0.0; 3] };
+        let e = if inside { error(*t, x, &r) } else { [0.0; 3] };
         for k in 0..3 {
-            reached[k] = reached[k].max(r[k].abs());
+            reached[k] = reached[k].max(r.state[k].abs());
             if inside && reached[k] > 0.0 {
                 worst[k] = worst[k].max(e[k].abs() / reached[k]);
             }
@@ -140,8 +140,7 @@ fn sliding_surface_errors(f: &Flight, field: &WindField, from_s: f64, to_s: f64)
         let speed = v.norm();
         Vector3::new((v.z / speed).asin(), v.y.atan2(v.x), speed)
     };
-    largest_relative(f, from_s, to_s, |t, x| {
-        let r = f.reference.at(t);
+    largest_relative(f, from_s, to_s, |t, x, r| {
         let p = Vector3::new(x[0], x[1], x[2]);
         let need = air_angles(r.ground_velocity_mps - field.truth_sample(t, &p).velocity_mps);
         let known = air_angles(r.ground_velocity_mps - field.forecast(t, &p));

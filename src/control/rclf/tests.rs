@@ -210,7 +210,7 @@ fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
                     x[k] += dp[k];
                 }
                 x[4] += 0.001;
-                let delta = law.frame_rotation(&x, point);
+                let delta = law.frame.rotation(x[4], point.heading_rad);
                 // The worst admissible wind, along grad_p L: there the bound is an equality.
                 let g = heading_frame(&point.p, &tracking_error(&x, &reference, &known), delta)
                     .gradient;
