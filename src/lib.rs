@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod control;
+pub mod corpus;
 pub mod diagnostic;
 pub mod emit;
 pub mod format;

@@ -111,6 +111,11 @@ pub struct Node {
     pub heading_rad: Real,
     pub speed_mps: Real,
     pub dwell_s: Real,
+    /// The vehicle stops here (a quadrotor's base and points on an inspection mission): it
+    /// arrives stopped, yaws to `heading_rad` (where it looks), dwells and yaws to leave;
+    /// `speed_mps` and `path_angle_rad` are then not flown. Absent reads as `false`.
+    #[serde(default)]
+    pub hover: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -141,6 +146,11 @@ pub struct Leg {
     /// a point it could not leave with the point's heading (0 otherwise; absent reads as 0).
     #[serde(default)]
     pub departure_yaw_s: Real,
+    /// Time yawed on the spot at `to` after the leg, before the dwell, s: a vehicle that stops
+    /// at its points turning from the last sample's heading to the point's (0 otherwise;
+    /// absent reads as 0).
+    #[serde(default)]
+    pub arrival_yaw_s: Real,
     pub duration_s: Real,
     pub method: Method,
     /// Sample times start at 0 at the leg's start.
@@ -276,6 +286,7 @@ pub fn document(plan: &Plan) -> Document {
                     heading_rad: Real(n.config.heading_rad),
                     speed_mps: Real(n.config.speed_mps),
                     dwell_s: Real(n.dwell_s),
+                    hover: plan.stops() && n.role != NodeRole::Waypoint,
                 }
             })
             .collect(),
@@ -298,6 +309,7 @@ pub fn document(plan: &Plan) -> Document {
                         to: name(l.to),
                         start_s: Real(l.start_s),
                         departure_yaw_s: Real(l.departure_yaw_s),
+                        arrival_yaw_s: Real(l.arrival_yaw_s),
                         duration_s: Real(l.trajectory.duration_s()),
                         method: match l.method {
                             TrajectoryMethod::Optimal => Method::Optimal,

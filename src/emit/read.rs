@@ -126,11 +126,22 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
                     ),
                 ));
             }
+            let arrival = leg.arrival_yaw_s.0;
+            if arrival < 0.0 || (arrival > 0.0 && !crate::plan::hover::stops(mission)) {
+                return Err(invalid(
+                    &format!("{path}.arrival_yaw_s"),
+                    format!(
+                        "a yaw on the spot of {arrival} s after the leg: only a vehicle that \
+                         stops at its points yaws there, never for a negative time"
+                    ),
+                ));
+            }
             legs.push(Leg {
                 from,
                 to,
                 start_s: leg.start_s.0,
                 departure_yaw_s: leg.departure_yaw_s.0,
+                arrival_yaw_s: arrival,
                 method: match leg.method {
                     Method::Optimal => TrajectoryMethod::Optimal,
                     Method::Fast => TrajectoryMethod::Fast,
@@ -260,6 +271,17 @@ fn nodes(doc: &Document, mission: &Mission) -> Result<Vec<PlanNode>, EmitError> 
         if node.kind != json::node_kind(role) {
             return Err(mismatch(
                 format!("`{}` is not of the same kind in the plan", ir.name),
+                Some(ir),
+            ));
+        }
+        if node.hover != (crate::plan::hover::stops(mission) && role != NodeRole::Waypoint) {
+            return Err(mismatch(
+                format!(
+                    "`{}` is {}a stop in the plan, and {}in the mission",
+                    ir.name,
+                    if node.hover { "" } else { "not " },
+                    if node.hover { "not " } else { "" }
+                ),
                 Some(ir),
             ));
         }

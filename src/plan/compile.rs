@@ -51,12 +51,36 @@ impl Plan {
     /// first sample (the point's own, or the one a hovering vehicle yawed to, `plan::hover`)
     /// to its end point, in the mission's limits and obstacles and the forecast `wind` from
     /// the leg's start. What `plan::trajectory::verify` checks a leg against.
+    ///
+    /// A vehicle that stops at its points (`plan::hover::stops`) starts and ends the leg
+    /// stopped in the forecast of the leg's start (`hover::hover_config`), with the first and
+    /// last samples' headings where the wind leaves them free.
     pub fn leg_problem<'a>(
         &self,
         mission: &'a Mission,
         wind: &'a WindField,
         leg: &Leg,
     ) -> LegProblem<'a> {
+        if hover::stops(mission) {
+            let w = wind.steady_at(leg.start_s);
+            let free =
+                |s: Option<&Sample>, c: &Configuration| s.map_or(c.heading_rad, |s| s.heading_rad);
+            let (a, b) = (&self.nodes[leg.from].config, &self.nodes[leg.to].config);
+            let samples = &leg.trajectory.samples;
+            return LegProblem {
+                from: hover::hover_config(
+                    &mission.limits,
+                    &w,
+                    a.position_m,
+                    free(samples.first(), a),
+                ),
+                to: hover::hover_config(&mission.limits, &w, b.position_m, free(samples.last(), b)),
+                limits: &mission.limits,
+                wind,
+                start_s: leg.start_s,
+                obstacles: &mission.obstacles,
+            };
+        }
         let point = self.nodes[leg.from].config;
         let heading_rad = leg
             .trajectory
@@ -74,6 +98,12 @@ impl Plan {
             start_s: leg.start_s,
             obstacles: &mission.obstacles,
         }
+    }
+
+    /// Whether the vehicle stops at the plan's nodes (`plan::hover::stops`).
+    pub fn stops(&self) -> bool {
+        let inspect = self.nodes.iter().any(|n| n.role == NodeRole::Inspect);
+        hover::stops_for(&self.vehicle.kind, inspect)
     }
 
     pub fn total_flight_time_s(&self) -> f64 {
@@ -113,11 +143,23 @@ pub struct Leg {
     /// Mission time at which the leg's trajectory starts, s (after the departure yaw).
     pub start_s: f64,
     /// Time yawed on the spot at `from` before the trajectory starts, s: 0 unless a hovering
-    /// vehicle had to turn to another departure heading (`plan::hover`); the trajectory's
-    /// first sample has that heading.
+    /// vehicle turns to another departure heading (`plan::hover`); the trajectory's first
+    /// sample has that heading.
     pub departure_yaw_s: f64,
+    /// Time yawed on the spot at `to` after the trajectory, before the dwell, s: a vehicle that
+    /// stops at its points (`plan::hover::stops`) turns from its arrival heading (the last
+    /// sample's) to the point's; 0 otherwise.
+    pub arrival_yaw_s: f64,
     pub method: TrajectoryMethod,
     pub trajectory: Trajectory,
+}
+
+impl Leg {
+    /// Yaws and trajectory: the leg's share of its tour's flight time (the dwell apart), the
+    /// travel-time matrix's entry for it.
+    pub fn flight_s(&self) -> f64 {
+        self.departure_yaw_s + self.trajectory.duration_s() + self.arrival_yaw_s
+    }
 }
 
 /// The gains the vehicle flies with: `L = 1/2 e'Pe` per operating point.
@@ -394,12 +436,14 @@ pub(crate) fn fly_tour_with(
         let (from, to) = (w[0], w[1]);
         let planned = leg(from, to, clock_s)?;
         let start_s = clock_s + planned.departure_yaw_s;
-        clock_s = start_s + planned.trajectory.duration_s() + nodes[to].dwell_s;
+        clock_s =
+            start_s + planned.trajectory.duration_s() + planned.arrival_yaw_s + nodes[to].dwell_s;
         legs.push(Leg {
             from,
             to,
             start_s,
             departure_yaw_s: planned.departure_yaw_s,
+            arrival_yaw_s: planned.arrival_yaw_s,
             method: planned.method,
             trajectory: planned.trajectory,
         });
@@ -412,12 +456,13 @@ pub(crate) fn fly_tour_with(
     })
 }
 
-/// A leg as planned: its method, its trajectory and the yaw on the spot before it.
+/// A leg as planned: its method, its trajectory and the yaws on the spot before and after it.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct PlannedLeg {
     pub method: TrajectoryMethod,
     pub trajectory: Trajectory,
     pub departure_yaw_s: f64,
+    pub arrival_yaw_s: f64,
 }
 
 /// One leg from `nodes[from]`, whose departure yaw starts at mission time `start_s`, to
@@ -447,9 +492,45 @@ pub(crate) fn plan_leg(
         source,
     };
     let node = &nodes[from];
+    if hover::stops(mission) {
+        let to_base = nodes[to].role == NodeRole::Base;
+        let chosen = hover::stop_leg(
+            mission,
+            wind,
+            &node.config,
+            &nodes[to].config,
+            to_base,
+            start_s,
+            geometric::leg_time,
+        );
+        let (problem, stops, fast) = match chosen {
+            Ok((problem, stops, _)) => (problem, stops, geometric::plan(&problem)),
+            Err(e) => {
+                let (problem, stops) = hover::stop_problem(
+                    mission,
+                    wind,
+                    &node.config,
+                    &nodes[to].config,
+                    to_base,
+                    start_s,
+                    (node.config.heading_rad, nodes[to].config.heading_rad),
+                );
+                (problem, stops, Err(e))
+            }
+        };
+        let (method, trajectory) = leg_by_method(mission, &problem, fast, on_failure, leg_error)?;
+        return Ok(PlannedLeg {
+            method,
+            trajectory,
+            departure_yaw_s: stops.departure_yaw_s,
+            arrival_yaw_s: stops.arrival_yaw_s,
+        });
+    }
     let mut fast = geometric::plan(&problem);
     let mut departure_yaw_s = 0.0;
-    let yaw_may_help = fast.as_ref().is_err_and(hover::heading_may_help);
+    let yaw_may_help = fast
+        .as_ref()
+        .is_err_and(GeometricError::another_leg_may_help);
     if yaw_may_help && hover::may_yaw(mission, node.role == NodeRole::Base, node.dwell_s) {
         if let Some((d, _)) = hover::yawed(&problem, hover::yaw_rate_radps(mission)) {
             problem.from = d.config(&node.config);
@@ -463,6 +544,7 @@ pub(crate) fn plan_leg(
         method,
         trajectory,
         departure_yaw_s,
+        arrival_yaw_s: 0.0,
     })
 }
 
@@ -602,7 +684,10 @@ pub(crate) mod tests {
             verify(&leg.trajectory, &problem, &Tolerance::default()).unwrap_or_else(|v| {
                 panic!("{}: leg {} -> {}: {v}", mission.name, leg.from, leg.to)
             });
-            clock = leg.start_s + leg.trajectory.duration_s() + plan.nodes[leg.to].dwell_s;
+            clock = leg.start_s
+                + leg.trajectory.duration_s()
+                + leg.arrival_yaw_s
+                + plan.nodes[leg.to].dwell_s;
         }
         clock
     }

@@ -18,10 +18,22 @@
 //! Yaw rate: the mission's turn-rate limit (the smaller of |chi'_min| and chi'_max), the rate
 //! the vehicle turns at in flight; a real multirotor yaws at least that fast in a hover.
 
+//! **Stops.** On an inspection mission a quadrotor stops at its points and at the base: it may
+//! arrive flying in any direction, stops (ground speed zero), yaws to the point's heading (where
+//! its camera looks), dwells, yaws again and leaves ([`stop_problem`], [`stop_leg`]). In the
+//! kinematic model a vehicle stopped in the steady wind `W` flies into it at `V = |W|`: that is
+//! the configuration its legs end and start at ([`hover_config`]). In a wind below `V_min` the
+//! model cannot stop: the vehicle then flies at `V_min` (at most `V_min + |W|` over the ground,
+//! what the autopilot's position hold absorbs), with a free heading, the bearing of the leg's
+//! chord first. The point's own speed and path angle are then not used. A point mass and an
+//! airship keep the thesis's configuration semantics.
+//!
 use super::geometric::{self, GeometricError};
 use super::LegProblem;
 use crate::control::rclf::wrap_angle;
-use crate::ir::{normalise_heading, Configuration, Mission, VehicleKind};
+use crate::ir::{normalise_heading, Configuration, Limits, Mission, Task, VehicleKind};
+use crate::wind::WindField;
+use nalgebra::Vector3;
 
 /// Spacing of the candidate departure headings, degrees.
 pub const CANDIDATE_STEP_DEG: f64 = 30.0;
@@ -119,7 +131,7 @@ pub fn departure_with_ends(
     problem: &LegProblem,
     may_yaw: bool,
     yaw_rate_radps: f64,
-    ends: impl FnOnce() -> Option<usize>,
+    ends: impl FnOnce() -> Option<(usize, geometric::reach::End)>,
 ) -> Result<(Departure, f64), GeometricError> {
     let own = geometric::leg_time_with_ends(problem, ends);
     from_own(problem, may_yaw, yaw_rate_radps, own)
@@ -134,20 +146,9 @@ fn from_own(
 ) -> Result<(Departure, f64), GeometricError> {
     match own {
         Ok(t) => Ok((Departure::as_written(&problem.from), t)),
-        Err(e) if may_yaw && heading_may_help(&e) => yawed(problem, yaw_rate_radps).ok_or(e),
+        Err(e) if may_yaw && e.another_leg_may_help() => yawed(problem, yaw_rate_radps).ok_or(e),
         Err(e) => Err(e),
     }
-}
-
-/// Whether another departure heading could free a leg that failed with `e`: not when the
-/// limits, the configurations' speeds or the wind's strength are the cause.
-pub fn heading_may_help(e: &GeometricError) -> bool {
-    !matches!(
-        e,
-        GeometricError::UnsupportedLimits { .. }
-            | GeometricError::ConfigurationOutOfLimits { .. }
-            | GeometricError::WindTooStrong { .. }
-    )
 }
 
 /// The fastest yawed departure (the candidates after the point's own heading) and its leg time
@@ -178,6 +179,195 @@ pub fn yawed(problem: &LegProblem, yaw_rate_radps: f64) -> Option<(Departure, f6
         }
     }
     best
+}
+
+/// Whether the mission's vehicle stops at its nodes (module doc): a quadrotor inspecting.
+pub fn stops(mission: &Mission) -> bool {
+    stops_for(
+        &mission.vehicle.kind,
+        matches!(mission.task, Task::Inspect(_)),
+    )
+}
+
+/// [`stops`] of a vehicle kind on an inspection mission (`inspect`) or another.
+pub fn stops_for(kind: &VehicleKind, inspect: bool) -> bool {
+    matches!(kind, VehicleKind::Quadrotor(_)) && inspect
+}
+
+/// The heading of a vehicle stopped in the steady wind `w`: into the horizontal wind, when the
+/// speed limits allow flying at its speed (`None`: free).
+pub fn hover_heading(limits: &Limits, w: &Vector3<f64>) -> Option<f64> {
+    let speed = w.xy().norm();
+    (speed >= limits.speed_mps.min && speed <= limits.speed_mps.max)
+        .then(|| normalise_heading((-w.y).atan2(-w.x)))
+}
+
+/// The configuration of a vehicle stopped at `position_m` in the steady wind `w` (module doc):
+/// level, into the wind at its speed, or at `V_min` with `free_heading_rad` in a weaker wind.
+pub fn hover_config(
+    limits: &Limits,
+    w: &Vector3<f64>,
+    position_m: Vector3<f64>,
+    free_heading_rad: f64,
+) -> Configuration {
+    let (heading_rad, speed_mps) = match hover_heading(limits, w) {
+        Some(h) => (h, w.xy().norm()),
+        None => (normalise_heading(free_heading_rad), limits.speed_mps.min),
+    };
+    Configuration {
+        position_m,
+        path_angle_rad: 0.0,
+        heading_rad,
+        speed_mps,
+    }
+}
+
+/// How a leg between two stops is flown: the yaw on the spot before it (from the point's
+/// heading to the departure's), and the one after it (from the arrival's heading to the next
+/// point's; none at the base, where the vehicle lands).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stops {
+    pub departure_yaw_s: f64,
+    pub arrival_yaw_s: f64,
+}
+
+/// The leg from a stop at `from` to a stop at `to` (configurations as written: their positions
+/// and headings are used), its departure yaw starting at mission time `yaw_start_s`, with the
+/// free headings `free` (departure, arrival) used where the wind leaves them free. The leg
+/// starts after the yaw, in the forecast of that time, and both ends are stopped in that wind
+/// (the wind the generator plans the leg in).
+#[allow(clippy::too_many_arguments)]
+pub fn stop_problem<'a>(
+    mission: &'a Mission,
+    wind: &'a WindField,
+    from: &Configuration,
+    to: &Configuration,
+    to_base: bool,
+    yaw_start_s: f64,
+    free: (f64, f64),
+) -> (LegProblem<'a>, Stops) {
+    let limits = &mission.limits;
+    let rate = yaw_rate_radps(mission);
+    let yaw = |a: f64, b: f64| {
+        if rate > 0.0 {
+            wrap_angle(b - a).abs() / rate
+        } else {
+            0.0
+        }
+    };
+    let departure = |w: &Vector3<f64>| hover_heading(limits, w).unwrap_or(free.0);
+    // The wind of the leg's start: after the yaw, which depends on that wind's heading (one
+    // more pass when a forecast step falls within the yaw).
+    let mut start_s = yaw_start_s + yaw(from.heading_rad, departure(&wind.steady_at(yaw_start_s)));
+    let w = wind.steady_at(start_s);
+    start_s = yaw_start_s + yaw(from.heading_rad, departure(&w));
+    let w = wind.steady_at(start_s);
+    let leg_from = hover_config(limits, &w, from.position_m, free.0);
+    let leg_to = hover_config(limits, &w, to.position_m, free.1);
+    let problem = LegProblem {
+        from: leg_from,
+        to: leg_to,
+        limits,
+        wind,
+        start_s,
+        obstacles: &mission.obstacles,
+    };
+    let stops = Stops {
+        departure_yaw_s: start_s - yaw_start_s,
+        arrival_yaw_s: if to_base {
+            0.0
+        } else {
+            yaw(leg_to.heading_rad, to.heading_rad)
+        },
+    };
+    (problem, stops)
+}
+
+/// The fastest way between two stops by the fast generator (`time` gives a leg's duration).
+/// Where the wind leaves the headings free, the vehicle leaves along the first segment of the
+/// free-space path (`geometric::free_space`, the chord when it is clear) and arrives along its
+/// last; when that has no trajectory, away from the start point's heading (the surface it
+/// looks at) and along the target's, then along the chord, then the other departure headings
+/// every 45 degrees. Returns the leg's problem, its yaws and its duration (yaws excluded).
+#[allow(clippy::too_many_arguments)]
+pub fn stop_leg<'a>(
+    mission: &'a Mission,
+    wind: &'a WindField,
+    from: &Configuration,
+    to: &Configuration,
+    to_base: bool,
+    yaw_start_s: f64,
+    time: impl Fn(&LegProblem) -> Result<f64, GeometricError>,
+) -> Result<(LegProblem<'a>, Stops, f64), GeometricError> {
+    let attempt = |free: (f64, f64)| {
+        let (problem, stops) = stop_problem(mission, wind, from, to, to_base, yaw_start_s, free);
+        time(&problem).map(|t| (problem, stops, t))
+    };
+    let free = hover_heading(&mission.limits, &wind.steady_at(yaw_start_s)).is_none();
+    if !free {
+        return attempt((from.heading_rad, to.heading_rad));
+    }
+    let (out, into) = path_headings(mission, from, to);
+    let first = attempt((out, into));
+    let Err(e) = first else {
+        return first;
+    };
+    if !e.another_leg_may_help() {
+        return Err(e);
+    }
+    // Away from the surface the start point faces, toward the one the target faces (the
+    // points' own headings); then the chord; then the other departures.
+    let d = to.position_m - from.position_m;
+    let chord = if d.xy().norm() > 1e-9 {
+        d.y.atan2(d.x)
+    } else {
+        out
+    };
+    let others = [
+        (from.heading_rad + std::f64::consts::PI, to.heading_rad),
+        (chord, chord),
+    ];
+    if let Some(found) = others.into_iter().find_map(|free| attempt(free).ok()) {
+        return Ok(found);
+    }
+    let total = |(_, s, t): &(LegProblem, Stops, f64)| s.departure_yaw_s + t + s.arrival_yaw_s;
+    let mut best: Option<(LegProblem, Stops, f64)> = None;
+    for k in [2, 6, 1, 7, 3, 5] {
+        let heading = out + f64::from(k) * std::f64::consts::FRAC_PI_4;
+        if let Ok(found) = attempt((heading, into)) {
+            if best
+                .as_ref()
+                .is_none_or(|b| total(&found) < total(b) - 1e-9)
+            {
+                best = Some(found);
+            }
+        }
+    }
+    best.ok_or(e)
+}
+
+/// The headings of the first and last segments of the free-space path from `from` to `to`
+/// (the obstacles grown by the clearance and 1 m), the chord's when there is none.
+fn path_headings(mission: &Mission, from: &Configuration, to: &Configuration) -> (f64, f64) {
+    let bearing = |a: &Vector3<f64>, b: &Vector3<f64>| {
+        let d = b - a;
+        (d.xy().norm() > 1e-9).then(|| d.y.atan2(d.x))
+    };
+    let (a, b) = (from.position_m, to.position_m);
+    let chord = bearing(&a, &b).unwrap_or(from.heading_rad);
+    let plane = mission.limits.vertical.is_none().then_some(a.z);
+    let space = geometric::free_space::Space::new(
+        &mission.obstacles,
+        mission.obstacles.clearance_m + 1.0,
+        plane,
+    );
+    match space.path(&a, &b) {
+        Some(path) if path.len() > 2 => (
+            bearing(&path[0], &path[1]).unwrap_or(chord),
+            bearing(&path[path.len() - 2], &path[path.len() - 1]).unwrap_or(chord),
+        ),
+        _ => (chord, chord),
+    }
 }
 
 #[cfg(test)]

@@ -11,9 +11,9 @@
 //! A hovering vehicle may yaw on the spot before leaving the base or a point it dwells at
 //! (`plan::hover`): its entry is then the yaw plus the leg from the chosen departure heading.
 
-use super::geometric::obstacle::trapped_end;
 use super::geometric::reach::End;
-use super::geometric::{GeometricError, Options};
+use super::geometric::route::trapped_end;
+use super::geometric::{self, GeometricError, Options};
 use super::{hover, LegProblem};
 use crate::ir::{Configuration, Mission, Node};
 use crate::wind::WindField;
@@ -40,6 +40,7 @@ pub fn travel_times(
     start_s: f64,
 ) -> TravelTimes {
     let yaw_rate = hover::yaw_rate_radps(mission);
+    let stops = hover::stops(mission);
     let n = nodes.len();
     // The fail-fast test of each node as a departure and as an arrival (the same for its whole
     // row and column, in the matrix's steady wind), run on first use.
@@ -56,6 +57,20 @@ pub fn travel_times(
             }
             // Row 0 is the base (`mission_nodes`).
             let (from, to) = (nodes[i], nodes[j]);
+            if stops {
+                // Stopped at both ends (`hover::stop_leg`): the ends' configurations depend on
+                // the pair in a wind below V_min, so each entry runs its own fail-fast test.
+                return hover::stop_leg(
+                    mission,
+                    wind,
+                    &from.config,
+                    &to.config,
+                    j == 0,
+                    start_s,
+                    geometric::leg_time,
+                )
+                .map(|(_, s, t)| s.departure_yaw_s + t + s.arrival_yaw_s);
+            }
             let may_yaw = hover::may_yaw(mission, i == 0, from.dwell_s);
             let problem = LegProblem {
                 from: from.config,
@@ -70,7 +85,12 @@ pub fn travel_times(
                 let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
                 departures[i]
                     .get_or_init(|| test(&from.config, End::Departure))
-                    .or_else(|| *arrivals[j].get_or_init(|| test(&to.config, End::Arrival)))
+                    .map(|o| (o, End::Departure))
+                    .or_else(|| {
+                        arrivals[j]
+                            .get_or_init(|| test(&to.config, End::Arrival))
+                            .map(|o| (o, End::Arrival))
+                    })
             };
             hover::departure_with_ends(&problem, may_yaw, yaw_rate, ends).map(|(d, t)| d.yaw_s + t)
         })
@@ -149,26 +169,24 @@ mod tests {
             t.blocked.len(),
             t.seconds.iter().flatten().filter(|x| x.is_none()).count()
         );
-        // Each entry is the single leg's (with the yaw of its departure), whatever thread
-        // computed it.
-        let rate = hover::yaw_rate_radps(&m);
+        // Each entry is the single leg's between the two stops (with its yaws: a quadrotor on
+        // an inspection mission stops at its points), whatever thread computed it.
+        assert!(hover::stops(&m));
         let mut yawed = 0;
         for i in 0..n {
             for j in 0..n {
                 if i == j {
                     continue;
                 }
-                let problem = LegProblem {
-                    from: nodes[i].config,
-                    to: nodes[j].config,
-                    limits: &m.limits,
-                    wind: &wind,
-                    start_s: 0.0,
-                    obstacles: &m.obstacles,
-                };
-                let departure = hover::departure(&problem, true, rate).ok();
-                yawed += departure.is_some_and(|(d, _)| d.yaw_s > 0.0) as usize;
-                let single = departure.map(|(d, t)| d.yaw_s + t);
+                let (from, to) = (&nodes[i].config, &nodes[j].config);
+                let single = hover::stop_leg(&m, &wind, from, to, j == 0, 0.0, geometric::leg_time);
+                yawed += single
+                    .as_ref()
+                    .is_ok_and(|(_, s, _)| s.departure_yaw_s > 0.0 && s.arrival_yaw_s > 0.0)
+                    as usize;
+                let single = single
+                    .ok()
+                    .map(|(_, s, t)| s.departure_yaw_s + t + s.arrival_yaw_s);
                 assert!(
                     single == t.seconds[i][j],
                     "{single:?} vs {:?}",
@@ -176,8 +194,10 @@ mod tests {
                 );
             }
         }
-        // P1-west, facing the pier with the wind toward it, is left by yawing first.
-        assert!(yawed >= 1, "{yawed} yawed departures");
+        // Stopped in the wind, the vehicle faces into it: it yaws from and to the points'
+        // headings, which face the pier.
+        assert!(yawed >= 1, "{yawed} legs yawed at both ends");
+        // P1-west faces the pier with the wind toward it: stopped, it leaves into the wind.
         assert!(t.seconds[2].iter().all(|x| x.is_some()), "P1-west's row");
     }
 }

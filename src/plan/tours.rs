@@ -3,7 +3,10 @@
 //!
 //! 1. The matrix: the fast generator between every ordered pair of nodes, in the forecast wind
 //!    of the mission's start (`plan::matrix`). A pair it cannot connect is a forbidden arc,
-//!    priced above the endurance so that no feasible tour uses it.
+//!    priced above the endurance so that no feasible tour uses it. When the forecast changes
+//!    during the flight, an arc is priced in the slowest forecast segment the flight may fly
+//!    it in (a matrix per segment starting within the flight's estimated span, the largest
+//!    entry kept): a leg planned later in a stronger wind then finds no arc priced in the calm.
 //! 2. The routing (`route::solve`): every point once, tours from and to the base, each tour's
 //!    travel plus dwell within the endurance, total time minimal. Two searches run in
 //!    parallel, from the mission's seed and from a second seed derived from it, and the
@@ -16,16 +19,20 @@
 //!    is planned with the forecast wind of its start time.
 //! 4. Refinement: each leg of the chosen tours is planned by the mission's method (collocation
 //!    warm-started from the fast leg for `optimal`; a leg collocation cannot solve keeps its
-//!    fast trajectory and says so, `method: fast`). If a refined tour breaks the endurance (a
-//!    refined leg slower than its matrix estimate, e.g. in a later wind), the refined times
-//!    replace the matrix entries and the points are routed again; at most [`MAX_ROUNDS`]
-//!    rounds, then the plan fails with the tour that does not fit. A warm-started optimum is
-//!    never slower than its fast leg, so the usual outcome is one round.
+//!    fast trajectory and says so, `method: fast`). A leg that has no trajectory at all at its
+//!    own start (its fast leg fails there) is not a plan failure: its arc is forbidden and the
+//!    points are routed again (a point left with no arc in or out is then reported with why).
+//!    If a refined tour breaks the endurance (a refined leg slower than its matrix estimate),
+//!    the refined times replace the matrix entries and the points are routed again; at most
+//!    [`MAX_ROUNDS`] rounds, then the plan fails with the tour that does not fit. A
+//!    warm-started optimum is never slower than its fast leg, so the usual outcome is one
+//!    round.
 
 use super::compile::{
-    fly_tour, fly_tour_with, plan_leg, NodeRole, OnCollocationFailure, PlanError, PlanNode,
+    fly_tour_with, plan_leg, LegFailure, NodeRole, OnCollocationFailure, PlanError, PlanNode,
     PlannedLeg, Progress, Stage, Tour,
 };
+use super::geometric::GeometricError;
 use super::matrix::{self, TravelTimes};
 use crate::ir::Mission;
 use crate::route;
@@ -46,7 +53,7 @@ pub const ROUTING_STALL: u64 = 700;
 const SECOND_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// Routing rounds of the refinement loop.
-pub const MAX_ROUNDS: usize = 3;
+pub const MAX_ROUNDS: usize = 6;
 
 /// The routed tours and the matrix they were routed on.
 pub fn inspection_tours(
@@ -57,9 +64,14 @@ pub fn inspection_tours(
 ) -> Result<(Vec<Tour>, TravelTimes), PlanError> {
     let report = |stage, done, total| progress(Progress { stage, done, total });
     report(Stage::Matrix, 0, 1);
-    let times = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, 0.0);
+    let mut times = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, 0.0);
+    isolated_points(nodes, &times.seconds, &times.blocked)?;
+    later_forecasts(mission, nodes, wind, &mut times)?;
     report(Stage::Matrix, 1, 1);
-    isolated_points(nodes, &times)?;
+    // Why each arc is forbidden: the matrices' reasons, then the legs that failed in their
+    // own wind.
+    let mut blocked = times.blocked.clone();
+    isolated_points(nodes, &times.seconds, &blocked)?;
     let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
     let endurance = mission.vehicle.tour_budget_s().unwrap_or(f64::INFINITY);
     let mut round = 1;
@@ -68,7 +80,7 @@ pub fn inspection_tours(
         report(Stage::Routing, round - 1, MAX_ROUNDS);
         let routes = route_points(mission, nodes, &travel)?;
         let total: usize = routes.iter().map(|r| r.len() + 1).sum();
-        let tours = fly_tours(
+        let flown = fly_tours(
             mission,
             nodes,
             wind,
@@ -76,7 +88,28 @@ pub fn inspection_tours(
             &travel,
             &mut cache,
             &|done| report(Stage::Legs, done, total),
-        )?;
+        );
+        let tours = match flown {
+            Ok(tours) => tours,
+            // A leg with no trajectory at its own start (e.g. in a later, stronger forecast
+            // than the matrix's): its arc is forbidden and the points routed again.
+            Err(Failed { from, to, error }) => {
+                if round == MAX_ROUNDS {
+                    return Err(error);
+                }
+                travel[from][to] = None;
+                if let PlanError::Leg {
+                    source: LegFailure::Fast(reason),
+                    ..
+                } = &error
+                {
+                    blocked.push((from, to, reason.clone()));
+                }
+                isolated_points(nodes, &travel, &blocked)?;
+                round += 1;
+                continue;
+            }
+        };
         // The endurance holds up to rounding of sums of ~1e3 s terms.
         let Some(over) = tours
             .iter()
@@ -91,33 +124,87 @@ pub fn inspection_tours(
                 endurance_s: endurance,
             });
         }
-        // The refined legs' times replace the matrix's estimates.
+        // The refined legs' times (in their own wind) replace the matrix's estimates.
         for t in &tours {
             for leg in &t.legs {
-                travel[leg.from][leg.to] = Some(leg.departure_yaw_s + leg.trajectory.duration_s());
+                travel[leg.from][leg.to] = Some(leg.flight_s());
             }
         }
         round += 1;
     }
 }
 
+/// A forecast that changes during the flight: each arc is priced in the slowest of the
+/// forecast segments the flight may fly it in (module doc, 1). The flight's span is estimated
+/// from a first routing on the matrix of the start (its tours' travel, dwell and turnarounds,
+/// plus 50 %); every segment starting within it gets its matrix, and an arc is the slowest of
+/// them where they have one (forbidden when none has).
+fn later_forecasts(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    wind: &WindField,
+    times: &mut TravelTimes,
+) -> Result<(), PlanError> {
+    let switches: Vec<f64> = wind.switching_times().collect();
+    if switches.is_empty() {
+        return Ok(());
+    }
+    let routes = route_points(mission, nodes, &times.seconds)?;
+    let mut end_s = 0.0;
+    for (k, r) in routes.iter().enumerate() {
+        if k > 0 {
+            end_s += mission.vehicle.turnaround_s;
+        }
+        let order: Vec<usize> = std::iter::once(0)
+            .chain(r.iter().copied())
+            .chain(std::iter::once(0))
+            .collect();
+        for w in order.windows(2) {
+            end_s += times.seconds[w[0]][w[1]].unwrap_or(0.0) + nodes[w[1]].dwell_s;
+        }
+    }
+    let horizon_s = 1.5 * end_s;
+    for at in switches.into_iter().filter(|&t| t < horizon_s) {
+        let later = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, at);
+        for (i, row) in later.seconds.iter().enumerate() {
+            for (j, t) in row.iter().enumerate() {
+                let here = &mut times.seconds[i][j];
+                *here = match (*here, t) {
+                    (Some(a), Some(b)) => Some(a.max(*b)),
+                    (a, b) => a.or(*b),
+                };
+            }
+        }
+    }
+    // An arc is forbidden only when every segment forbids it (one a segment forbids is planned
+    // in its own wind, and forbidden then if it fails there: refinement, module doc).
+    times
+        .blocked
+        .retain(|(i, j, _)| times.seconds[*i][*j].is_none());
+    Ok(())
+}
+
 /// A point no trajectory leaves (or reaches) cannot be in any tour: said with the
-/// generator's reason, before the router would report it by number.
-fn isolated_points(nodes: &[PlanNode], times: &TravelTimes) -> Result<(), PlanError> {
+/// generator's reason (`blocked`: why each forbidden arc is), before the router would report it
+/// by number.
+fn isolated_points(
+    nodes: &[PlanNode],
+    travel: &[Vec<Option<f64>>],
+    blocked: &[(usize, usize, GeometricError)],
+) -> Result<(), PlanError> {
     let n = nodes.len();
     for (i, node) in nodes.iter().enumerate().skip(1) {
         for (leave, direction) in [(true, "leaves"), (false, "reaches")] {
             let arc = |j: usize| if leave { (i, j) } else { (j, i) };
             let open = (0..n).filter(|&j| j != i).any(|j| {
                 let (a, b) = arc(j);
-                times.seconds[a][b].is_some()
+                travel[a][b].is_some()
             });
             if !open {
-                let reason = times
-                    .blocked
+                let reason = blocked
                     .iter()
                     .find(|(a, b, _)| (*a, *b) == arc(if i == 0 { 1 } else { 0 }))
-                    .or_else(|| times.blocked.iter().find(|(a, b, _)| *a == i || *b == i))
+                    .or_else(|| blocked.iter().find(|(a, b, _)| *a == i || *b == i))
                     .map(|(_, _, e)| e.clone());
                 return Err(PlanError::Isolated {
                     point: node.name.clone(),
@@ -187,6 +274,13 @@ fn route_points(
     Ok(solution.routes)
 }
 
+/// A leg of a tour that has no trajectory, and its arc.
+struct Failed {
+    from: usize,
+    to: usize,
+    error: PlanError,
+}
+
 /// Legs already planned, by (from, to), for a forecast that does not change in time.
 type Legs = BTreeMap<(usize, usize), Result<PlannedLeg, PlanError>>;
 
@@ -205,7 +299,7 @@ fn fly_tours(
     travel: &[Vec<Option<f64>>],
     cache: &mut Legs,
     legs_done: &dyn Fn(usize),
-) -> Result<Vec<Tour>, PlanError> {
+) -> Result<Vec<Tour>, Failed> {
     let orders: Vec<Vec<usize>> = routes
         .iter()
         .map(|r| {
@@ -257,29 +351,58 @@ fn fly_tours(
             clock_s += mission.vehicle.turnaround_s;
         }
         let done = |n: usize| legs_done(before + n);
+        // The first leg that fails, kept with its arc.
+        let failed = std::cell::RefCell::new(None);
+        let keep = |from: usize, to: usize, r: Result<PlannedLeg, PlanError>| {
+            if let Err(e) = &r {
+                failed.borrow_mut().get_or_insert((from, to, e.clone()));
+            }
+            r
+        };
         let tour = if invariant {
             fly_tour_with(
                 nodes,
                 order,
                 clock_s,
                 |from, to, _| {
-                    cache
+                    let leg = cache
                         .get(&(from, to))
                         .cloned()
-                        .unwrap_or_else(|| timeless_leg(from, to))
+                        .unwrap_or_else(|| timeless_leg(from, to));
+                    keep(from, to, leg)
                 },
                 &done,
-            )?
+            )
         } else {
-            fly_tour(
-                mission,
+            fly_tour_with(
                 nodes,
-                wind,
                 order,
                 clock_s,
-                OnCollocationFailure::KeepFast,
+                |from, to, start_s| {
+                    let leg = plan_leg(
+                        mission,
+                        nodes,
+                        wind,
+                        from,
+                        to,
+                        start_s,
+                        OnCollocationFailure::KeepFast,
+                    );
+                    keep(from, to, leg)
+                },
                 &done,
-            )?
+            )
+        };
+        let tour = match (tour, failed.into_inner()) {
+            (Ok(tour), _) => tour,
+            (Err(_), Some((from, to, error))) => return Err(Failed { from, to, error }),
+            (Err(error), None) => {
+                return Err(Failed {
+                    from: 0,
+                    to: 0,
+                    error,
+                })
+            }
         };
         before += tour.legs.len();
         clock_s += tour.flight_time_s;
@@ -359,7 +482,7 @@ mission "five points" {
             assert_eq!((t.nodes[0], t.nodes[t.nodes.len() - 1]), (0, 0));
             // Rounding of sums of ~100 s terms.
             assert!(t.flight_time_s <= 150.0 + 1e-6, "{}", t.flight_time_s);
-            let first = t.legs[0].start_s;
+            let first = t.legs[0].start_s - t.legs[0].departure_yaw_s;
             if k > 0 {
                 assert!(
                     (first - (landed + 60.0)).abs() < 1e-9,

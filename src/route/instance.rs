@@ -166,16 +166,59 @@ impl Instance {
         self.travel(0, i) + self.service[i] + self.travel(i, 0)
     }
 
+    /// The least travel from the depot to every node (`back == false`) or from every node to
+    /// the depot (`back == true`), through any nodes: Dijkstra on the dense matrix (travel
+    /// times are non-negative). Below the direct travel where the matrix breaks the triangle
+    /// inequality (an asymmetric matrix with forbidden arcs priced high, e.g.).
+    fn shortest_from_depot(&self, back: bool) -> Vec<f64> {
+        let n = self.size;
+        let arc = |a: usize, b: usize| {
+            if back {
+                self.travel(b, a)
+            } else {
+                self.travel(a, b)
+            }
+        };
+        let mut d = vec![f64::INFINITY; n];
+        let mut done = vec![false; n];
+        d[0] = 0.0;
+        for _ in 0..n {
+            let Some(u) = (0..n)
+                .filter(|&i| !done[i])
+                .min_by(|&a, &b| d[a].total_cmp(&d[b]))
+            else {
+                break;
+            };
+            done[u] = true;
+            for v in 0..n {
+                let via = d[u] + arc(u, v);
+                if !done[v] && via < d[v] {
+                    d[v] = via;
+                }
+            }
+        }
+        d
+    }
+
     /// The named reasons a feasible solution cannot exist, found without search: a client no
     /// tour can serve (endurance or capacity), an endurance below every out-and-back tour, a
-    /// fleet that cannot carry the total demand.
+    /// fleet that cannot carry the total demand. A client whose direct out-and-back breaks the
+    /// endurance is unservable only if the least out-and-back through other clients (their
+    /// service left out: a lower bound of any tour serving it) breaks it too.
     pub fn check_servable(&self) -> Result<(), RouteError> {
         let clients = 1..self.size;
         if let Some(limit) = self.max_duration {
-            let unservable: Vec<usize> = clients
+            let mut unservable: Vec<usize> = clients
                 .clone()
                 .filter(|&i| self.round_trip(i) > limit)
                 .collect();
+            if !unservable.is_empty() {
+                let (out, back) = (
+                    self.shortest_from_depot(false),
+                    self.shortest_from_depot(true),
+                );
+                unservable.retain(|&i| out[i] + self.service[i] + back[i] > limit);
+            }
             if !unservable.is_empty() && unservable.len() == self.clients() {
                 let best = clients
                     .clone()
@@ -227,6 +270,27 @@ mod tests {
             .map(|i| (0..=n).map(|j| (i as f64 - j as f64).abs()).collect())
             .collect();
         Instance::new(m, vec![1.0; n + 1]).unwrap()
+    }
+
+    #[test]
+    fn a_client_served_through_another_is_servable() {
+        // Client 2's own arcs to and from the depot are forbidden (priced 100), but it is
+        // 1 + 1 + 1 + 1 (+ service 1) away through client 1: servable within 6, not within 4.
+        let m = vec![
+            vec![0.0, 1.0, 100.0],
+            vec![1.0, 0.0, 1.0],
+            vec![100.0, 1.0, 0.0],
+        ];
+        let instance = |limit| {
+            Instance::new(m.clone(), vec![0.0, 1.0, 1.0])
+                .and_then(|i| i.with_max_duration(limit))
+                .unwrap()
+        };
+        assert_eq!(instance(6.0).check_servable(), Ok(()));
+        assert!(matches!(
+            instance(4.0).check_servable(),
+            Err(RouteError::UnservablePoint { id: 3, .. })
+        ));
     }
 
     #[test]

@@ -96,7 +96,7 @@ fn check_points(mission: &Mission, plan: &Plan) -> Result<(), String> {
         let flown: f64 = tour
             .legs
             .iter()
-            .map(|l| l.departure_yaw_s + l.trajectory.duration_s() + plan.nodes[l.to].dwell_s)
+            .map(|l| l.flight_s() + plan.nodes[l.to].dwell_s)
             .sum();
         // Sums of ~100 s terms: rounding well under 1e-9 s.
         if (flown - tour.flight_time_s).abs() > 1e-6 {
@@ -153,6 +153,20 @@ fn check_samples(mission: &Mission, plan: &Plan) -> Result<(), String> {
                 return Err(format!(
                     "leg {} -> {} turns {turn} rad in a yaw of {} s",
                     leg.from, leg.to, leg.departure_yaw_s
+                ));
+            }
+            // A vehicle that stops at its points yaws from the arrival heading to the point's
+            // (none at the base).
+            let target = &plan.nodes[leg.to];
+            let turn = if plan.stops() && target.role != NodeRole::Base {
+                wrap_angle(target.config.heading_rad - problem.to.heading_rad).abs()
+            } else {
+                0.0
+            };
+            if (turn - leg.arrival_yaw_s * yaw_rate_radps(mission)).abs() > 1e-9 {
+                return Err(format!(
+                    "leg {} -> {} turns {turn} rad in an arrival yaw of {} s",
+                    leg.from, leg.to, leg.arrival_yaw_s
                 ));
             }
             verify(&leg.trajectory, &problem, &Tolerance::default())

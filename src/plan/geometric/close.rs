@@ -9,9 +9,9 @@
 //! radii two circles always have an outer common tangent, and every straight is long enough to
 //! change speed (derived).
 
+use super::envelope::Envelope;
 use super::path::{Path2, State2};
 use super::tangent::{best_leg, Search};
-use super::Envelope;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The fastest leg from `q0` to `qf`: direct (Algorithm 3.1) or through an intermediate

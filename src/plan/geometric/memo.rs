@@ -1,8 +1,9 @@
 //! The air legs a wind iteration has built, by virtual target (`wind::solve_from` and its
 //! retries with more circles).
 
+use super::air::AirBase;
 use super::timeline::Leg;
-use super::{AirBase, GeometricError};
+use super::GeometricError;
 use nalgebra::Vector3;
 
 /// Entries of a [`Memo`].

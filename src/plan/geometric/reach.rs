@@ -48,6 +48,15 @@ pub enum End {
     Arrival,
 }
 
+impl std::fmt::Display for End {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            End::Departure => "leaving the start",
+            End::Arrival => "reaching the target",
+        })
+    }
+}
+
 /// `max cos(delta - nu)` over `delta` in `[lo, hi]`.
 fn max_cos(lo: f64, hi: f64, nu: f64) -> f64 {
     if hi - lo >= TAU {

@@ -5,8 +5,8 @@
 //! Symbols: `d` distance, `V1`/`V2` speeds at the ends, `a+ > 0` and `a- < 0` the acceleration
 //! bounds, `Vp` the peak speed.
 
+use super::envelope::Envelope;
 use super::path::Piece;
-use super::Envelope;
 
 /// The pieces (accelerate, cruise, decelerate; zero durations allowed) of the fastest flight
 /// over `distance_m` from `v1_mps` to `v2_mps`, or `None` when the distance is too short to

@@ -17,10 +17,10 @@
 //! when it wraps) and refined by Newton's method (safeguarded by bisection); each gives a leg whose straight segment is
 //! Appendix B's profile from the speed at `P1` to the speed at `P2` (when it is long enough).
 
+use super::envelope::Envelope;
 use super::path::{Path2, State2};
 use super::straight;
 use super::turn::{direction_of_turn_sc, Ramp, Spiral};
-use super::Envelope;
 use std::f64::consts::TAU;
 
 /// How widely to search.

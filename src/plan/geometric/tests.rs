@@ -2,7 +2,7 @@
 //! and against closed forms.
 
 use super::*;
-use crate::ir::{Interval, Obstacle, Obstacles, Shape, VerticalLimits};
+use crate::ir::{Configuration, Interval, Limits, Obstacle, Obstacles, Shape, VerticalLimits};
 use crate::model::kinematic::closed_form;
 use crate::plan::trajectory::{verify, Tolerance};
 use crate::testing::Rng;
@@ -346,7 +346,11 @@ fn a_target_inside_the_clearance_is_blocked() {
     let from = config(0.0, 0.0, 0.0, 0.0, 0.0, 0.5);
     let to = config(10.0, 1.2, 0.0, 0.0, 0.0, 0.5);
     let err = plan(&problem(from, to, &limits, &calm, &pier));
-    assert!(matches!(err, Err(GeometricError::PathBlocked { ref obstacle }) if obstacle == "pier"));
+    // The fail-fast test proves it: the target is inside the clearance, so is every arrival.
+    assert!(
+        matches!(err, Err(GeometricError::Trapped { ref obstacle, end: reach::End::Arrival }) if obstacle == "pier"),
+        "{err:?}"
+    );
 }
 
 #[test]
@@ -599,8 +603,9 @@ fn trapped_bridge() -> crate::ir::Mission {
 
 #[test]
 fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
-    // Every bridge pair the fail-fast test (`reach`) blocks is blocked by the exhaustive search
-    // too (every family, every detour waypoint); and the viaduct's. The exhaustive search takes
+    // Every bridge pair the fail-fast test (`reach`) proves trapped is blocked by the exhaustive
+    // search too (every family, the corridor with its escapes, the escape maneuvers); and the
+    // viaduct's. The exhaustive search takes
     // about 0.25 s per blocked pair in release: in debug builds only the first blocked pair of
     // each start node is searched (the test proves departures and arrivals one node at a time),
     // all of them with `cargo test --release`.
@@ -630,7 +635,7 @@ fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
                     &mission.obstacles,
                 );
                 let fast = leg_time(&p);
-                let Err(GeometricError::PathBlocked { .. }) = fast else {
+                let Err(GeometricError::Trapped { .. }) = fast else {
                     continue;
                 };
                 let slow = leg_time_with(&p, &exhaustive);
@@ -646,6 +651,7 @@ fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
         }
     }
     eprintln!("{checked} blocked pairs confirmed by the exhaustive search");
-    // The trapped bridge's four faces and the viaduct's P1-west give at least one each.
-    assert!(checked >= 5, "{checked}");
+    // The trapped bridge's four faces give at least one each (the viaduct's P1-west is not
+    // proven: the exhaustive search decides it).
+    assert!(checked >= 4, "{checked}");
 }

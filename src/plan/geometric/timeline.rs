@@ -34,6 +34,25 @@ pub struct Cell {
     pub tau_s: f64,
 }
 
+/// Upper bound on the samples of one leg (the step grows beyond it).
+pub const MAX_SAMPLES: f64 = 200_000.0;
+
+/// The default sampling step, s (planar time).
+pub const DEFAULT_STEP_S: f64 = 0.1;
+
+/// The sampling step of `leg` for a requested step (`Options::sample_step_s`; the default when
+/// not positive): at least 1 ms, and at most [`MAX_SAMPLES`] samples per leg (a
+/// leg of days from extreme limits is sampled more coarsely rather than exhausting memory).
+/// The clearance check uses the same step, so that every sample is checked.
+pub(crate) fn sample_step_s(requested_s: f64, leg: &Leg) -> f64 {
+    let step = if requested_s > 0.0 {
+        requested_s.max(1e-3)
+    } else {
+        DEFAULT_STEP_S
+    };
+    step.max(leg.duration_s() / MAX_SAMPLES)
+}
+
 const GL_X: [f64; 4] = [
     0.183_434_642_495_649_8,
     0.525_532_409_916_329,
@@ -198,6 +217,19 @@ impl Leg {
     /// Duration of the leg, s.
     pub fn duration_s(&self) -> f64 {
         self.duration_s
+    }
+
+    /// The ground-frame configuration the leg ends in.
+    pub fn end(&self) -> crate::ir::Configuration {
+        let q = self.path.end();
+        let total = self.profile.total_m;
+        crate::ir::Configuration {
+            position_m: Vector3::new(q[0], q[1], self.z0_m + self.profile.dz_at(total))
+                + self.wind_mps * self.duration_s,
+            path_angle_rad: self.profile.gamma_at(total).0,
+            heading_rad: crate::ir::normalise_heading(q[2]),
+            speed_mps: q[3],
+        }
     }
 
     /// The sample at planar time `tau` into `cell`, at time `t_s` (given, so that it can be

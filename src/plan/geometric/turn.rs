@@ -5,8 +5,8 @@
 //! Symbols: `w` turn rate (rad/s, positive = left), `a` acceleration (m/s^2), `Vb` the speed
 //! bound the spiral ramps to (V_max for the thesis's "acc" variants, V_min for "dec").
 
+use super::envelope::Envelope;
 use super::path::{propagate, Piece, State2};
-use super::Envelope;
 
 /// Thesis Appendix A: +1 (left) or -1 (right), the side of the vehicle's heading line on which
 /// `target` lies. The target is projected on the x_N axis of the frame R_N (y_N along the

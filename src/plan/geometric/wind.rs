@@ -10,9 +10,11 @@
 //! collocation planner and the supervision's re-planning. On a planar mission the vertical wind
 //! is ignored (the altitude is held).
 
+use super::air::{air_base, air_leg, air_leg_from, AirBase};
+use super::envelope::{check_ends, Envelope};
 use super::memo::Memo;
 use super::timeline::Leg;
-use super::{air_base, air_leg, air_leg_from, AirBase, Envelope, GeometricError, Options};
+use super::{GeometricError, Options};
 use crate::ir::Configuration;
 use crate::plan::LegProblem;
 use nalgebra::Vector3;
@@ -25,6 +27,22 @@ pub fn steady_wind(problem: &LegProblem) -> Vector3<f64> {
     } else {
         w
     }
+}
+
+/// The leg between two configurations (ground frame) in the problem's limits and wind,
+/// ignoring obstacles: the wind layer's entry point. With a finite `budget_s`, a windy leg that
+/// would last longer may be refused early ([`GeometricError::NoConstruction`]; see [`solve`]):
+/// for searches that already have a leg that fast.
+pub(crate) fn leg(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+    budget_s: f64,
+) -> Result<Leg, GeometricError> {
+    let env = Envelope::from_limits(problem.limits)?;
+    check_ends(problem, from, to)?;
+    solve(problem, &env, from, to, options, budget_s)
 }
 
 /// The leg whose ground track goes from `from` to `to` in the problem's wind.

@@ -491,6 +491,7 @@ fn fly_tour(
     let mut count = TourCount::default();
     let mut points = Vec::new();
     let hovers = crate::plan::hover::hovers(mission);
+    let stops = plan.stops();
     let mut j = 0;
     // Whether the vehicle is on the leg's start point (the base at first).
     let mut on_point = true;
@@ -531,7 +532,24 @@ fn fly_tour(
         let mut supervisor =
             Supervisor::new(mission.supervision, t, reference.trajectory.duration_s());
         let deadline = t + 3.0 * leg.trajectory.duration_s() + GIVE_UP_AFTER_S;
-        let ground_dir = {
+        let ground_dir = if stops {
+            // The leg ends stopped: the gate is across its final approach, from 1 s before.
+            let samples = &leg.trajectory.samples;
+            let end = leg.trajectory.duration_s();
+            let last = samples[samples.len() - 1].position_m;
+            let before = samples
+                .iter()
+                .rev()
+                .find(|s| s.t_s <= end - 1.0)
+                .unwrap_or(&samples[0])
+                .position_m;
+            let g = last - before;
+            if g.norm() > 1e-6 {
+                g.normalize()
+            } else {
+                air_velocity(0.0, target.heading_rad, 1.0)
+            }
+        } else {
             let g = air_velocity(target.path_angle_rad, target.heading_rad, target.speed_mps)
                 + ctx.forecast.forecast(
                     leg.start_s + leg.trajectory.duration_s(),
@@ -552,7 +570,9 @@ fn fly_tour(
             if distance <= tol {
                 break (PointOutcome::Reached, distance);
             }
+            // A vehicle that stops at the point is not flying through it: it comes back.
             if !last
+                && !stops
                 && previous_gate.is_some_and(|g| g < 0.0)
                 && gate >= 0.0
                 && distance <= CAPTURE_TOLERANCES * tol
@@ -567,8 +587,21 @@ fn fly_tour(
             let r = reference.at(t);
             let rp = Vector3::new(r.state[0], r.state[1], r.state[2]);
             let w = ctx.truth.truth(t, &measured.position_m);
+            // The configuration the re-planner flies to: the point's, or for a vehicle that
+            // stops there, stopped in the wind it plans with.
+            let goal = if stops {
+                let arrival = leg.trajectory.samples[leg.trajectory.samples.len() - 1];
+                crate::plan::hover::hover_config(
+                    &mission.limits,
+                    &w,
+                    target.position_m,
+                    arrival.heading_rad,
+                )
+            } else {
+                target
+            };
             let due = supervisor.due(t, (measured.position_m - rp).norm(), || {
-                remaining_s(mission, &measured.config, &target, w)
+                remaining_s(mission, &measured.config, &goal, w)
             });
             let r = if let Some(kind) = due {
                 ctx.record.updates.push((t, kind));
@@ -577,7 +610,7 @@ fn fly_tour(
                     _ => count.anticipated += 1,
                 }
                 let remaining = (reference.end_s() - t).max(0.0);
-                let candidate = replan(mission, &measured.config, &target, w).filter(|c| {
+                let candidate = replan(mission, &measured.config, &goal, w).filter(|c| {
                     kind == UpdateKind::Spatial || supervisor::replaces(c.duration_s(), remaining)
                 });
                 match candidate {
@@ -636,6 +669,22 @@ fn fly_tour(
             distance_m: outcome.1,
             dwell_farthest_m: None,
         });
+        // The yaw to the point's heading of a vehicle that stops there (`plan::hover`).
+        if hovers && outcome.0 == PointOutcome::Reached && leg.arrival_yaw_s > 0.0 {
+            let samples = &leg.trajectory.samples;
+            let arrival = samples[samples.len() - 1].heading_rad;
+            hover::hold(
+                ctx,
+                &mut v,
+                k,
+                &mut t,
+                target.position_m,
+                (arrival, target.heading_rad),
+                leg.arrival_yaw_s,
+            )?;
+            let measured = ctx.measure(&v, t);
+            v.reset_virtual(&measured.config);
+        }
         // Dwell, when the point was reached.
         if outcome.0 == PointOutcome::Reached && target_node.dwell_s > 0.0 {
             let until = t + target_node.dwell_s;

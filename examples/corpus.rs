@@ -1,0 +1,239 @@
+//! Plans generated missions (`missionc::corpus`) and prints what happened: how many checked
+//! clean and planned, the failures by diagnostic code, the plan times (median, p95, max), and
+//! every leg checked by `plan::trajectory::verify`. `bench/corpus.sh` runs it on 500 missions.
+//!
+//! ```text
+//! cargo run --release --example corpus -- [--count N] [--seed S] [--write DIR [--all]] [--quiet]
+//! ```
+//!
+//! `--seed S` is the first seed (missions S, S+1, ...); `--write DIR` writes every mission
+//! that failed to `DIR/corpus-SEED.mission`, so that `missionc plan` reproduces it (`--all`:
+//! every mission).
+
+use missionc::corpus::{generate, Generated};
+use missionc::plan::trajectory::{verify, Tolerance};
+use missionc::wind::WindField;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+struct Args {
+    count: u64,
+    seed: u64,
+    write: Option<PathBuf>,
+    /// Write every mission, not only the failures.
+    all: bool,
+    quiet: bool,
+}
+
+fn args() -> Result<Args, String> {
+    let mut a = Args {
+        count: 100,
+        seed: 1,
+        write: None,
+        all: false,
+        quiet: false,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--count" => a.count = value()?.parse().map_err(|e| format!("--count: {e}"))?,
+            "--seed" => a.seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
+            "--write" => a.write = Some(PathBuf::from(value()?)),
+            "--quiet" => a.quiet = true,
+            "--all" => a.all = true,
+            // `cargo bench` passes `--bench`.
+            "--bench" => {}
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    Ok(a)
+}
+
+/// What happened to one mission.
+enum Outcome {
+    /// Refused by `check`, with its error codes.
+    Refused(Vec<String>),
+    Planned {
+        seconds: f64,
+    },
+    /// `plan` failed (code, message) after `seconds`.
+    Failed {
+        code: String,
+        message: String,
+        seconds: f64,
+    },
+    /// A leg of the plan failed `verify`.
+    Invalid {
+        message: String,
+        seconds: f64,
+    },
+}
+
+fn run(g: &Generated) -> Outcome {
+    let outcome = missionc::check_source(&g.source);
+    let errors = outcome.has_errors();
+    let Some(mission) = outcome.mission.filter(|_| !errors) else {
+        let codes = outcome
+            .problems
+            .iter()
+            .filter(|p| p.is_error())
+            .map(|p| p.code_string())
+            .collect();
+        return Outcome::Refused(codes);
+    };
+    let start = Instant::now();
+    let plan = missionc::plan::compile(&mission);
+    let seconds = start.elapsed().as_secs_f64();
+    let plan = match plan {
+        Ok(plan) => plan,
+        Err(e) => {
+            let code = miette::Diagnostic::code(&e).map_or("plan".to_string(), |c| c.to_string());
+            return Outcome::Failed {
+                code,
+                message: e.to_string(),
+                seconds,
+            };
+        }
+    };
+    let wind = WindField::new(&mission.wind);
+    for tour in &plan.tours {
+        for leg in &tour.legs {
+            let problem = plan.leg_problem(&mission, &wind, leg);
+            if let Err(v) = verify(&leg.trajectory, &problem, &Tolerance::default()) {
+                return Outcome::Invalid {
+                    message: format!(
+                        "leg `{}` -> `{}`: {v}",
+                        plan.nodes[leg.from].name, plan.nodes[leg.to].name
+                    ),
+                    seconds,
+                };
+            }
+        }
+    }
+    Outcome::Planned { seconds }
+}
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let k = ((sorted.len() as f64 - 1.0) * q).round() as usize;
+    sorted[k.min(sorted.len() - 1)]
+}
+
+fn main() -> ExitCode {
+    let a = match args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("corpus: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(dir) = &a.write {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            eprintln!("corpus: cannot create {}: {e}", dir.display());
+            return ExitCode::from(2);
+        }
+    }
+    let mut refused: BTreeMap<String, usize> = BTreeMap::new();
+    let mut failures: BTreeMap<String, Vec<u64>> = BTreeMap::new();
+    let mut by_kind: BTreeMap<String, (usize, usize)> = BTreeMap::new();
+    let mut times = Vec::new();
+    let (mut clean, mut planned) = (0usize, 0usize);
+    for seed in a.seed..a.seed + a.count {
+        let g = generate(seed);
+        let kind = format!("{} / {}", g.structure.name(), g.vehicle.name());
+        if let (Some(dir), true) = (&a.write, a.all) {
+            let path = dir.join(format!("corpus-{seed}.mission"));
+            if let Err(e) = std::fs::write(&path, &g.source) {
+                eprintln!("corpus: cannot write {}: {e}", path.display());
+            }
+        }
+        let outcome = run(&g);
+        let failed = |message: &str| {
+            if !a.quiet {
+                println!("seed {seed} ({kind}, {} points): {message}", g.points);
+            }
+            if let Some(dir) = &a.write {
+                let path = dir.join(format!("corpus-{seed}.mission"));
+                if let Err(e) = std::fs::write(&path, &g.source) {
+                    eprintln!("corpus: cannot write {}: {e}", path.display());
+                }
+            }
+        };
+        match outcome {
+            Outcome::Refused(codes) => {
+                for c in codes {
+                    *refused.entry(c).or_default() += 1;
+                }
+                continue;
+            }
+            Outcome::Planned { seconds } => {
+                planned += 1;
+                times.push(seconds);
+                by_kind.entry(kind).or_default().0 += 1;
+            }
+            Outcome::Failed {
+                code,
+                message,
+                seconds,
+            } => {
+                failed(&format!("{code}: {message} ({seconds:.2} s)"));
+                failures.entry(code).or_default().push(seed);
+                times.push(seconds);
+                by_kind.entry(kind).or_default().1 += 1;
+            }
+            Outcome::Invalid { message, seconds } => {
+                failed(&format!("verify: {message}"));
+                failures.entry("verify".into()).or_default().push(seed);
+                times.push(seconds);
+                by_kind.entry(kind).or_default().1 += 1;
+            }
+        }
+        clean += 1;
+    }
+    times.sort_by(f64::total_cmp);
+    println!();
+    println!("seeds {}..{}", a.seed, a.seed + a.count - 1);
+    println!("| | missions |");
+    println!("|---|---|");
+    println!("| generated | {} |", a.count);
+    println!("| checked clean | {clean} |");
+    for (code, n) in &refused {
+        println!("| refused by check: {code} | {n} |");
+    }
+    println!(
+        "| planned (every leg verified) | {planned} ({:.1} % of the clean) |",
+        100.0 * planned as f64 / clean.max(1) as f64
+    );
+    for (code, seeds) in &failures {
+        let list: Vec<String> = seeds.iter().take(12).map(u64::to_string).collect();
+        println!(
+            "| failed: {code} | {} (seeds {}) |",
+            seeds.len(),
+            list.join(", ")
+        );
+    }
+    println!();
+    println!("| structure / vehicle | planned | failed |");
+    println!("|---|---|---|");
+    for (kind, (ok, bad)) in &by_kind {
+        println!("| {kind} | {ok} | {bad} |");
+    }
+    println!();
+    println!(
+        "plan time (s): median {:.3}, p95 {:.3}, max {:.3} over {} plans",
+        percentile(&times, 0.5),
+        percentile(&times, 0.95),
+        times.last().copied().unwrap_or(f64::NAN),
+        times.len()
+    );
+    if failures.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}

@@ -1,0 +1,291 @@
+//! A seeded generator of random, realistic inspection missions: the corpus every planning and
+//! flight capability is measured on (`cargo test` plans a fixed handful, `bench/corpus.sh`
+//! hundreds). Missions are written as `.mission` text, so they go through the whole front end
+//! as a user's would.
+//!
+//! What it writes, as an inspector would (`docs/corpus.md` has the distributions):
+//! - **structures**: bridges of 1-5 spans (a deck on cylinder, twin-column or wall piers,
+//!   abutments, often a Venturi region under the deck), a tower or pylon (with cross-arms), a
+//!   building facade (with a lower wing), and airship surveys of a few kilometres with masts;
+//! - **vehicles**: quadrotors and point masses with ordinary limits around structures, airships
+//!   on surveys;
+//! - **points** 1.5-4 m outside the clearance of the surface they inspect, facing it (a
+//!   quadrotor's camera; a point mass faces it or flies past it), under decks, between piers,
+//!   beside deck edges, above decks and roofs; every point clear of the other obstacles;
+//! - **wind**: a forecast of 0.3-3.5 m/s (1-5 m/s on surveys), often with a step, gusts, and
+//!   Venturi regions, always below the vehicle's speed;
+//! - endurance for one to three tours, the planner `optimal` or `fast`.
+//!
+//! The generator knows nothing of the planner: it must not be tuned to it. Change the seeds.
+
+mod scene;
+mod vehicles;
+
+use crate::route::rng::Rng;
+use std::fmt::Write;
+
+/// What a generated mission inspects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Structure {
+    Bridge,
+    Tower,
+    Facade,
+    Survey,
+}
+
+impl Structure {
+    pub fn name(self) -> &'static str {
+        match self {
+            Structure::Bridge => "bridge",
+            Structure::Tower => "tower",
+            Structure::Facade => "facade",
+            Structure::Survey => "survey",
+        }
+    }
+}
+
+/// The vehicle of a generated mission.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Vehicle {
+    Quadrotor,
+    PointMass,
+    Airship,
+}
+
+impl Vehicle {
+    pub fn name(self) -> &'static str {
+        match self {
+            Vehicle::Quadrotor => "quadrotor",
+            Vehicle::PointMass => "point_mass",
+            Vehicle::Airship => "airship",
+        }
+    }
+}
+
+/// One generated mission.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generated {
+    pub seed: u64,
+    pub structure: Structure,
+    pub vehicle: Vehicle,
+    /// Number of inspection points.
+    pub points: usize,
+    /// The `.mission` text.
+    pub source: String,
+}
+
+/// The mission of `seed` (the same text for the same seed, on any machine).
+pub fn generate(seed: u64) -> Generated {
+    let mut rng = Draw(Rng::new(seed));
+    let structure = match rng.below(20) {
+        0..=9 => Structure::Bridge,
+        10..=12 => Structure::Tower,
+        13..=16 => Structure::Facade,
+        _ => Structure::Survey,
+    };
+    let vehicle = match structure {
+        Structure::Survey => Vehicle::Airship,
+        _ if rng.chance(0.7) => Vehicle::Quadrotor,
+        _ => Vehicle::PointMass,
+    };
+    let profile = vehicles::profile(&mut rng, vehicle);
+    let scene = scene::scene(&mut rng, structure, vehicle, &profile);
+    let wind = vehicles::wind(&mut rng, structure, &profile, scene.venturi.as_ref());
+    let source = write(seed, structure, vehicle, &profile, &scene, &wind, &mut rng);
+    Generated {
+        seed,
+        structure,
+        vehicle,
+        points: scene.points.len(),
+        source,
+    }
+}
+
+/// The generator's draws: uniform numbers and choices from SplitMix64.
+pub(crate) struct Draw(Rng);
+
+impl Draw {
+    /// Uniform in `[lo, hi)`.
+    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.0.unit()
+    }
+
+    /// Uniform in `0..n`.
+    pub(crate) fn below(&mut self, n: usize) -> usize {
+        self.0.below(n)
+    }
+
+    /// Uniform in `lo..=hi`.
+    pub(crate) fn int(&mut self, lo: usize, hi: usize) -> usize {
+        lo + self.0.below(hi - lo + 1)
+    }
+
+    pub(crate) fn chance(&mut self, p: f64) -> bool {
+        self.0.unit() < p
+    }
+
+    /// A uniform angle, rad.
+    pub(crate) fn angle(&mut self) -> f64 {
+        self.uniform(0.0, std::f64::consts::TAU)
+    }
+}
+
+/// A number as the text writes it: at most `decimals` decimals, no trailing zeros.
+pub(crate) fn num(x: f64, decimals: usize) -> String {
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s
+    }
+}
+
+fn write(
+    seed: u64,
+    structure: Structure,
+    vehicle: Vehicle,
+    profile: &vehicles::Profile,
+    scene: &scene::Scene,
+    wind: &vehicles::WindPlan,
+    rng: &mut Draw,
+) -> String {
+    let mut s = String::new();
+    // `write!` into a String cannot fail.
+    let _ = writeln!(
+        s,
+        "// Generated by missionc::corpus, seed {seed}: a {} inspection by a {}.",
+        structure.name(),
+        vehicle.name()
+    );
+    let _ = writeln!(
+        s,
+        "mission \"corpus {seed}: {} by {}\" {{",
+        structure.name(),
+        vehicle.name()
+    );
+    let endurance_s = scene.endurance_s(profile, rng);
+    s.push_str(&vehicles::vehicle_block(profile, endurance_s, rng));
+    s.push_str(&vehicles::limits_block(profile));
+    s.push_str(&wind.block);
+    if !scene.obstacles.is_empty() {
+        s.push_str("  obstacles {\n");
+        let _ = writeln!(s, "    clearance {} m", num(scene.clearance_m, 2));
+        for o in &scene.obstacles {
+            let _ = writeln!(s, "    {}", o.text());
+        }
+        s.push_str("  }\n");
+    }
+    let _ = writeln!(s, "  {}", scene.base.text("base"));
+    for p in &scene.points {
+        let _ = writeln!(s, "  {}", p.text("inspect"));
+    }
+    if vehicle == Vehicle::Airship {
+        s.push_str(
+            "  supervise {\n    period 20 s\n    position_tolerance 50 m\n    arrival_tolerance 10 s\n  }\n",
+        );
+    }
+    let fast = match vehicle {
+        Vehicle::Airship => rng.chance(0.7),
+        _ => rng.chance(0.5),
+    };
+    let planner_seed = rng.below(1000);
+    if fast {
+        let _ = writeln!(
+            s,
+            "  planner {{\n    trajectory fast\n    seed {planner_seed}\n  }}"
+        );
+    } else if rng.chance(0.5) {
+        let _ = writeln!(s, "  planner {{\n    seed {planner_seed}\n  }}");
+    }
+    s.push_str("}\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn the_same_seed_gives_the_same_mission_and_seeds_differ() {
+        assert_eq!(generate(17), generate(17));
+        assert_ne!(generate(17).source, generate(18).source);
+    }
+
+    /// Over 200 seeds every kind appears, and the missions are valid: the generator is only
+    /// useful if what it writes is what a user could write, so at most a few percent may fail
+    /// `check` (an endurance rule the generator's own estimate misses is possible; a syntax
+    /// error or an unknown field is not).
+    #[test]
+    fn generated_missions_check_clean_and_cover_every_kind() {
+        let mut kinds = BTreeSet::new();
+        let mut failing = Vec::new();
+        for seed in 0..200 {
+            let g = generate(seed);
+            kinds.insert((g.structure, g.vehicle));
+            let outcome = crate::check_source(&g.source);
+            if outcome.has_errors() {
+                let codes: Vec<String> = outcome
+                    .problems
+                    .iter()
+                    .filter(|p| p.is_error())
+                    .map(|p| p.code_string())
+                    .collect();
+                assert!(
+                    codes.iter().all(|c| c == "mission::unreachable_point"),
+                    "seed {seed}: {codes:?}\n{}",
+                    g.source
+                );
+                failing.push(seed);
+            }
+        }
+        assert!(
+            failing.len() <= 6,
+            "{} of 200 fail: {failing:?}",
+            failing.len()
+        );
+        for structure in [Structure::Bridge, Structure::Tower, Structure::Facade] {
+            for vehicle in [Vehicle::Quadrotor, Vehicle::PointMass] {
+                assert!(
+                    kinds.contains(&(structure, vehicle)),
+                    "{structure:?} {vehicle:?}"
+                );
+            }
+        }
+        assert!(kinds.contains(&(Structure::Survey, Vehicle::Airship)));
+    }
+
+    #[test]
+    fn points_keep_the_clearance_and_face_what_they_inspect() {
+        for seed in 200..260 {
+            let g = generate(seed);
+            let Some(m) = crate::check_source(&g.source).mission else {
+                continue;
+            };
+            let crate::ir::Task::Inspect(points) = &m.task else {
+                panic!("seed {seed}: not an inspection");
+            };
+            assert_eq!(points.len(), g.points);
+            for p in points {
+                let nearest = m
+                    .obstacles
+                    .items
+                    .iter()
+                    .map(|o| o.shape.distance(&p.config.position_m))
+                    .fold(f64::INFINITY, f64::min);
+                // Generated 1.5-4 m outside the clearance of its surface (rounded to 1 cm in
+                // the text), and never closer to another obstacle.
+                assert!(
+                    nearest >= m.obstacles.clearance_m + 0.49 || m.obstacles.items.is_empty(),
+                    "seed {seed}: {} is {nearest} m from an obstacle",
+                    p.name
+                );
+            }
+        }
+    }
+}

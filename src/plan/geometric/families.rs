@@ -1,0 +1,142 @@
+//! The fastest leg that keeps the clearance among the generator's own legs: Algorithm 3.1's
+//! fastest, or else the fastest clear one of its single families (turn pair, spiral variants,
+//! winding: e.g. a tight circle at the start's speed instead of an accelerating spiral beside a
+//! pier). The families are tried in the order of their calm-air legs; the wind iteration of a
+//! family stops as soon as its bracket lies beyond the best clear leg so far.
+
+use super::envelope::{check_ends, Envelope};
+use super::timeline::Leg;
+use super::{air, clearance, tangent, wind, Options};
+use crate::ir::Configuration;
+use crate::plan::LegProblem;
+use std::cell::Cell;
+
+/// The work a search for a clear leg may do, counted in wind solves (one leg of one family in
+/// the wind: tens to hundreds of microseconds): a hopeless leg of the travel-time matrix must
+/// not cost seconds. Counted rather than timed, so that a plan is the same on any machine.
+#[derive(Debug)]
+pub(crate) struct Effort(Cell<u32>);
+
+impl Effort {
+    pub(crate) fn new(solves: u32) -> Self {
+        Effort(Cell::new(solves))
+    }
+
+    /// Takes one solve from the budget; `false` once it is spent.
+    pub(crate) fn spend(&self) -> bool {
+        let left = self.0.get();
+        if left == 0 {
+            return false;
+        }
+        self.0.set(left - 1);
+        true
+    }
+}
+
+/// The fastest leg from `from` to `to` that keeps the clearance: the generator's leg, or if it
+/// violates it, the fastest clear one among every single family of Algorithm 3.1 (all turn
+/// pairs, spiral variants and windings; e.g. a tight circle at the start's speed rather than an
+/// accelerating spiral beside a pier).
+/// `budget_s`: a leg slower than that is of no use to the caller and may be refused.
+pub(crate) fn clear_leg(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+    budget_s: f64,
+    effort: &Effort,
+) -> Option<Leg> {
+    if !effort.spend() {
+        return None;
+    }
+    let leg = wind::leg(problem, from, to, options, budget_s).ok()?;
+    match clearance::first_violation(problem, &leg, options) {
+        None => Some(leg),
+        Some(_) => single_family(
+            problem,
+            from,
+            to,
+            options,
+            budget_s,
+            effort,
+            REPAIR_FAMILIES,
+        ),
+    }
+}
+
+/// The families [`clear_leg`] tries when the generator's leg violates the clearance: the
+/// fastest in calm air (a leg between two waypoints of a corridor is short and its ends are
+/// clear; the slower families wind around).
+pub(crate) const REPAIR_FAMILIES: usize = 16;
+
+/// The fastest clear leg among the first `families` single families (see [`clear_leg`]). The families are
+/// tried in the order of their calm-air legs (computed first, and reused by the wind
+/// iteration), so that a fast clear one is found early and bounds the others' iterations.
+pub(crate) fn single_family(
+    problem: &LegProblem,
+    from: &Configuration,
+    to: &Configuration,
+    options: &Options,
+    budget_s: f64,
+    effort: &Effort,
+    families: usize,
+) -> Option<Leg> {
+    // `wind::leg`'s checks, once for all the families.
+    let env = Envelope::from_limits(problem.limits).ok()?;
+    check_ends(problem, from, to).ok()?;
+    let one = |family: usize| {
+        let mut one = *options;
+        one.search.family = Some(family);
+        one.search.all_turn_pairs = true;
+        one.search.extra_windings = 1;
+        one
+    };
+    let calm: Vec<(usize, Leg, air::AirBase)> = (0..tangent::FAMILIES)
+        .filter_map(|family| {
+            let base = air::air_base(problem, &env, from, to, &to.position_m, &one(family)).ok()?;
+            let (leg, _) = air::air_leg_from(problem, &env, from, &base, 0).ok()?;
+            Some((family, leg, base))
+        })
+        .collect();
+    // Sorted by (duration, family) through indices: the legs and bases are large to move.
+    let mut order: Vec<(f64, usize, usize)> = calm
+        .iter()
+        .enumerate()
+        .map(|(k, (family, leg, _))| (leg.duration_s(), *family, k))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut best: Option<Leg> = None;
+    for &(_, family, k) in order.iter().take(families) {
+        if !effort.spend() {
+            break;
+        }
+        let (_, calm_leg, base) = &calm[k];
+        // Only a leg faster than the best clear one so far is of use (and none slower than
+        // `budget_s` is kept): the budget is hard.
+        let budget = wind::Budget {
+            s: best
+                .as_ref()
+                .map_or(budget_s, |b| b.duration_s().min(budget_s)),
+            hard: true,
+        };
+        let Ok(leg) = wind::solve_from(
+            problem,
+            &env,
+            from,
+            to,
+            &one(family),
+            *calm_leg,
+            base,
+            budget,
+        ) else {
+            continue;
+        };
+        let faster = best.as_ref().map_or(leg.duration_s() < budget_s, |b| {
+            leg.duration_s() < b.duration_s()
+        });
+        if faster && clearance::first_violation(problem, &leg, options).is_none() {
+            best = Some(leg);
+        }
+    }
+    best
+}
