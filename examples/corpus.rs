@@ -11,7 +11,10 @@
 //! every mission).
 
 use missionc::corpus::{generate, Generated};
+use missionc::ir::{Mission, Task};
+use missionc::plan::suggest::Fix;
 use missionc::plan::trajectory::{verify, Tolerance};
+use missionc::plan::{Plan, PlanError};
 use missionc::wind::WindField;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -65,6 +68,13 @@ enum Outcome {
         message: String,
         seconds: f64,
     },
+    /// `plan` refused the mission with a diagnostic whose suggested changes, applied, make
+    /// it plan (every leg verified).
+    Fixed {
+        code: String,
+        message: String,
+        seconds: f64,
+    },
     /// A leg of the plan failed `verify`.
     Invalid {
         message: String,
@@ -91,29 +101,57 @@ fn run(g: &Generated) -> Outcome {
         Ok(plan) => plan,
         Err(e) => {
             let code = miette::Diagnostic::code(&e).map_or("plan".to_string(), |c| c.to_string());
+            let message = e.to_string();
+            if let PlanError::Isolated(isolated) = &e {
+                if !isolated.fixes.is_empty() && fixed_plans(&mission, &isolated.fixes) {
+                    return Outcome::Fixed {
+                        code,
+                        message,
+                        seconds,
+                    };
+                }
+            }
             return Outcome::Failed {
                 code,
-                message: e.to_string(),
+                message,
                 seconds,
             };
         }
     };
-    let wind = WindField::new(&mission.wind);
-    for tour in &plan.tours {
-        for leg in &tour.legs {
-            let problem = plan.leg_problem(&mission, &wind, leg);
-            if let Err(v) = verify(&leg.trajectory, &problem, &Tolerance::default()) {
-                return Outcome::Invalid {
-                    message: format!(
-                        "leg `{}` -> `{}`: {v}",
-                        plan.nodes[leg.from].name, plan.nodes[leg.to].name
-                    ),
-                    seconds,
-                };
+    match verified(&mission, &plan) {
+        Ok(()) => Outcome::Planned { seconds },
+        Err(message) => Outcome::Invalid { message, seconds },
+    }
+}
+
+/// Whether the mission with `fixes` applied plans, every leg verified.
+fn fixed_plans(mission: &Mission, fixes: &[Fix]) -> bool {
+    let mut m = mission.clone();
+    if let Task::Inspect(points) = &mut m.task {
+        for fix in fixes {
+            if let Some(p) = points.iter_mut().find(|p| p.name == fix.point) {
+                fix.apply(p);
             }
         }
     }
-    Outcome::Planned { seconds }
+    missionc::plan::compile(&m).is_ok_and(|plan| verified(&m, &plan).is_ok())
+}
+
+/// Every leg of the plan passes `verify`.
+fn verified(mission: &Mission, plan: &Plan) -> Result<(), String> {
+    let wind = WindField::new(&mission.wind);
+    for tour in &plan.tours {
+        for leg in &tour.legs {
+            let problem = plan.leg_problem(mission, &wind, leg);
+            if let Err(v) = verify(&leg.trajectory, &problem, &Tolerance::default()) {
+                return Err(format!(
+                    "leg `{}` -> `{}`: {v}",
+                    plan.nodes[leg.from].name, plan.nodes[leg.to].name
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn percentile(sorted: &[f64], q: f64) -> f64 {
@@ -140,7 +178,8 @@ fn main() -> ExitCode {
     }
     let mut refused: BTreeMap<String, usize> = BTreeMap::new();
     let mut failures: BTreeMap<String, Vec<u64>> = BTreeMap::new();
-    let mut by_kind: BTreeMap<String, (usize, usize)> = BTreeMap::new();
+    let mut by_kind: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
+    let mut fixed: BTreeMap<String, Vec<u64>> = BTreeMap::new();
     let mut times = Vec::new();
     let (mut clean, mut planned) = (0usize, 0usize);
     for seed in a.seed..a.seed + a.count {
@@ -186,6 +225,18 @@ fn main() -> ExitCode {
                 times.push(seconds);
                 by_kind.entry(kind).or_default().1 += 1;
             }
+            Outcome::Fixed {
+                code,
+                message,
+                seconds,
+            } => {
+                if !a.quiet {
+                    println!("seed {seed} ({kind}): refused, and its fix plans: {code}: {message}");
+                }
+                fixed.entry(code).or_default().push(seed);
+                times.push(seconds);
+                by_kind.entry(kind).or_default().2 += 1;
+            }
             Outcome::Invalid { message, seconds } => {
                 failed(&format!("verify: {message}"));
                 failures.entry("verify".into()).or_default().push(seed);
@@ -209,6 +260,14 @@ fn main() -> ExitCode {
         "| planned (every leg verified) | {planned} ({:.1} % of the clean) |",
         100.0 * planned as f64 / clean.max(1) as f64
     );
+    for (code, seeds) in &fixed {
+        let list: Vec<String> = seeds.iter().take(12).map(u64::to_string).collect();
+        println!(
+            "| refused by plan with a fix that plans: {code} | {} (seeds {}) |",
+            seeds.len(),
+            list.join(", ")
+        );
+    }
     for (code, seeds) in &failures {
         let list: Vec<String> = seeds.iter().take(12).map(u64::to_string).collect();
         println!(
@@ -218,10 +277,10 @@ fn main() -> ExitCode {
         );
     }
     println!();
-    println!("| structure / vehicle | planned | failed |");
-    println!("|---|---|---|");
-    for (kind, (ok, bad)) in &by_kind {
-        println!("| {kind} | {ok} | {bad} |");
+    println!("| structure / vehicle | planned | refused with a working fix | failed |");
+    println!("|---|---|---|---|");
+    for (kind, (ok, bad, fix)) in &by_kind {
+        println!("| {kind} | {ok} | {fix} | {bad} |");
     }
     println!();
     println!(

@@ -17,7 +17,7 @@ use super::collocation::{self, CollocationError};
 use super::geometric::{self, GeometricError};
 use super::matrix;
 use super::track::TrackReference;
-use super::{hover, LegProblem, Sample, Trajectory};
+use super::{hover, suggest, LegProblem, Sample, Trajectory};
 use crate::control::rclf::{kinematic_indices, kinematic_u_max, r_weights, SynthesisError};
 use crate::control::synthesis;
 use crate::ir::{self, Configuration, Mission, Task, TrajectoryMethod, VehicleKind};
@@ -200,16 +200,9 @@ pub enum PlanError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Route(#[from] crate::route::RouteError),
-    #[error("no trajectory {direction} `{point}`{}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default())]
-    #[diagnostic(
-        code(plan::isolated_point),
-        help("in the forecast wind the vehicle cannot leave or reach this configuration without entering an obstacle's clearance (a point mass or an airship cannot stop; a quadrotor yaws on the spot before leaving the base or a point it dwells at, which did not free it either); move the point away from the obstacle or turn it so that the wind carries the vehicle away")
-    )]
-    Isolated {
-        point: String,
-        direction: &'static str,
-        reason: Option<GeometricError>,
-    },
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Isolated(Box<Isolated>),
     #[error("the router kept the leg `{from}` -> `{to}`, which no trajectory connects")]
     #[diagnostic(
         code(plan::blocked_leg),
@@ -230,6 +223,36 @@ pub enum PlanError {
         /// The tour budget: the endurance less the reserve.
         endurance_s: f64,
     },
+}
+
+/// A point no trajectory leaves or reaches (`plan::isolated_point`), with every other such
+/// point and the changes that free them.
+#[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
+#[error(
+    "no trajectory {direction} `{point}`{}{}",
+    reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default(),
+    if others.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " (none {} {} either)",
+            if others.len() == 1 { "leaves or reaches" } else { "leave or reach" },
+            others.iter().map(|o| format!("`{o}`")).collect::<Vec<_>>().join(", ")
+        )
+    }
+)]
+#[diagnostic(code(plan::isolated_point))]
+pub struct Isolated {
+    pub point: String,
+    pub direction: &'static str,
+    pub reason: Option<GeometricError>,
+    /// The other points no trajectory leaves or reaches.
+    pub others: Vec<String>,
+    /// Changes that give every isolated point a way out and in, found by trying them
+    /// (`plan::suggest`); empty when none was found.
+    pub fixes: Vec<suggest::Fix>,
+    #[help]
+    pub help: String,
 }
 
 /// Why one leg has no trajectory: the planner's own diagnostic.

@@ -39,8 +39,6 @@ pub fn travel_times(
     wind: &WindField,
     start_s: f64,
 ) -> TravelTimes {
-    let yaw_rate = hover::yaw_rate_radps(mission);
-    let stops = hover::stops(mission);
     let n = nodes.len();
     // The fail-fast test of each node as a departure and as an arrival (the same for its whole
     // row and column, in the matrix's steady wind), run on first use.
@@ -57,21 +55,7 @@ pub fn travel_times(
             }
             // Row 0 is the base (`mission_nodes`).
             let (from, to) = (nodes[i], nodes[j]);
-            if stops {
-                // Stopped at both ends (`hover::stop_leg`): the ends' configurations depend on
-                // the pair in a wind below V_min, so each entry runs its own fail-fast test.
-                return hover::stop_leg(
-                    mission,
-                    wind,
-                    &from.config,
-                    &to.config,
-                    j == 0,
-                    start_s,
-                    geometric::leg_time,
-                )
-                .map(|(_, s, t)| s.departure_yaw_s + t + s.arrival_yaw_s);
-            }
-            let may_yaw = hover::may_yaw(mission, i == 0, from.dwell_s);
+            let options = Options::default();
             let problem = LegProblem {
                 from: from.config,
                 to: to.config,
@@ -80,7 +64,6 @@ pub fn travel_times(
                 start_s,
                 obstacles: &mission.obstacles,
             };
-            let options = Options::default();
             let ends = || {
                 let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
                 departures[i]
@@ -92,7 +75,7 @@ pub fn travel_times(
                             .map(|o| (o, End::Arrival))
                     })
             };
-            hover::departure_with_ends(&problem, may_yaw, yaw_rate, ends).map(|(d, t)| d.yaw_s + t)
+            entry_with_ends(mission, wind, (from, i == 0), (to, j == 0), start_s, ends)
         })
         .collect();
     let mut entries = entries.into_iter();
@@ -116,6 +99,70 @@ pub fn travel_times(
         })
         .collect();
     TravelTimes { seconds, blocked }
+}
+
+/// One entry of the matrix: the fast generator's time from `from` to `to` (each with whether
+/// it is the base), yaws included, in the forecast of mission time `start_s`.
+pub fn entry(
+    mission: &Mission,
+    wind: &WindField,
+    from: (&Node, bool),
+    to: (&Node, bool),
+    start_s: f64,
+) -> Result<f64, GeometricError> {
+    let problem = LegProblem {
+        from: from.0.config,
+        to: to.0.config,
+        limits: &mission.limits,
+        wind,
+        start_s,
+        obstacles: &mission.obstacles,
+    };
+    let options = Options::default();
+    let ends = || {
+        let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
+        test(&from.0.config, End::Departure)
+            .map(|o| (o, End::Departure))
+            .or_else(|| test(&to.0.config, End::Arrival).map(|o| (o, End::Arrival)))
+    };
+    entry_with_ends(mission, wind, from, to, start_s, ends)
+}
+
+/// [`entry`] given the fail-fast test of its ends (`trapped_end` of the start as a departure,
+/// or else of the target as an arrival).
+fn entry_with_ends(
+    mission: &Mission,
+    wind: &WindField,
+    (from, from_base): (&Node, bool),
+    (to, to_base): (&Node, bool),
+    start_s: f64,
+    ends: impl FnOnce() -> Option<(usize, End)>,
+) -> Result<f64, GeometricError> {
+    if hover::stops(mission) {
+        // Stopped at both ends (`hover::stop_leg`): the ends' configurations depend on the
+        // pair in a wind below V_min, so the entry runs its own fail-fast test.
+        return hover::stop_leg(
+            mission,
+            wind,
+            &from.config,
+            &to.config,
+            to_base,
+            start_s,
+            geometric::leg_time,
+        )
+        .map(|(_, s, t)| s.departure_yaw_s + t + s.arrival_yaw_s);
+    }
+    let may_yaw = hover::may_yaw(mission, from_base, from.dwell_s);
+    let problem = LegProblem {
+        from: from.config,
+        to: to.config,
+        limits: &mission.limits,
+        wind,
+        start_s,
+        obstacles: &mission.obstacles,
+    };
+    let yaw_rate = hover::yaw_rate_radps(mission);
+    hover::departure_with_ends(&problem, may_yaw, yaw_rate, ends).map(|(d, t)| d.yaw_s + t)
 }
 
 /// The base followed by the mission's inspection points (or waypoints), the order of the

@@ -7,6 +7,8 @@
 //!   kinematic model, thesis 4.24) and the problem it is asked to solve ([`LegProblem`]), with
 //!   the independent checker of limits, boundary configurations and clearance;
 //! - [`matrix`]: the travel-time matrix of an inspection mission (thesis 3.3.4);
+//! - [`hover`]: a hovering vehicle's yaws on the spot and its stops at its points;
+//! - [`suggest`]: the changes a planning diagnostic suggests, found by trying them;
 //! - [`geometric`]: the fast sub-optimal generator (thesis Algorithm 3.1, Appendices A-C);
 //! - [`collocation`]: the free-final-time optimal control problem by direct collocation, solved
 //!   by sequential quadratic programming with clarabel.
@@ -16,6 +18,7 @@ pub mod compile;
 pub mod geometric;
 pub mod hover;
 pub mod matrix;
+pub mod suggest;
 pub mod tours;
 pub mod track;
 pub mod trajectory;

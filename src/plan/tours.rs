@@ -29,11 +29,12 @@
 //!    round.
 
 use super::compile::{
-    fly_tour_with, plan_leg, LegFailure, NodeRole, OnCollocationFailure, PlanError, PlanNode,
-    PlannedLeg, Progress, Stage, Tour,
+    fly_tour_with, plan_leg, Isolated, LegFailure, NodeRole, OnCollocationFailure, PlanError,
+    PlanNode, PlannedLeg, Progress, Stage, Tour,
 };
 use super::geometric::GeometricError;
 use super::matrix::{self, TravelTimes};
+use super::suggest;
 use crate::ir::Mission;
 use crate::route;
 use crate::wind::WindField;
@@ -65,13 +66,13 @@ pub fn inspection_tours(
     let report = |stage, done, total| progress(Progress { stage, done, total });
     report(Stage::Matrix, 0, 1);
     let mut times = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, 0.0);
-    isolated_points(nodes, &times.seconds, &times.blocked)?;
+    isolated_points(mission, wind, nodes, &times.seconds, &times.blocked)?;
     later_forecasts(mission, nodes, wind, &mut times)?;
     report(Stage::Matrix, 1, 1);
     // Why each arc is forbidden: the matrices' reasons, then the legs that failed in their
     // own wind.
     let mut blocked = times.blocked.clone();
-    isolated_points(nodes, &times.seconds, &blocked)?;
+    isolated_points(mission, wind, nodes, &times.seconds, &blocked)?;
     let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
     let endurance = mission.vehicle.tour_budget_s().unwrap_or(f64::INFINITY);
     let mut round = 1;
@@ -105,7 +106,7 @@ pub fn inspection_tours(
                 {
                     blocked.push((from, to, reason.clone()));
                 }
-                isolated_points(nodes, &travel, &blocked)?;
+                isolated_points(mission, wind, nodes, &travel, &blocked)?;
                 round += 1;
                 continue;
             }
@@ -186,14 +187,18 @@ fn later_forecasts(
 
 /// A point no trajectory leaves (or reaches) cannot be in any tour: said with the
 /// generator's reason (`blocked`: why each forbidden arc is), before the router would report it
-/// by number.
+/// by number, with every other such point and the changes that free them (`plan::suggest`, in
+/// the forecast of the mission's start).
 fn isolated_points(
+    mission: &Mission,
+    wind: &WindField,
     nodes: &[PlanNode],
     travel: &[Vec<Option<f64>>],
     blocked: &[(usize, usize, GeometricError)],
 ) -> Result<(), PlanError> {
     let n = nodes.len();
-    for (i, node) in nodes.iter().enumerate().skip(1) {
+    let mut isolated: Vec<(usize, &'static str)> = Vec::new();
+    for i in 1..n {
         for (leave, direction) in [(true, "leaves"), (false, "reaches")] {
             let arc = |j: usize| if leave { (i, j) } else { (j, i) };
             let open = (0..n).filter(|&j| j != i).any(|j| {
@@ -201,20 +206,58 @@ fn isolated_points(
                 travel[a][b].is_some()
             });
             if !open {
-                let reason = blocked
-                    .iter()
-                    .find(|(a, b, _)| (*a, *b) == arc(if i == 0 { 1 } else { 0 }))
-                    .or_else(|| blocked.iter().find(|(a, b, _)| *a == i || *b == i))
-                    .map(|(_, _, e)| e.clone());
-                return Err(PlanError::Isolated {
-                    point: node.name.clone(),
-                    direction,
-                    reason,
-                });
+                isolated.push((i, direction));
+                break;
             }
         }
     }
-    Ok(())
+    let Some(&(i, direction)) = isolated.first() else {
+        return Ok(());
+    };
+    let arc = |j: usize| {
+        if direction == "leaves" {
+            (i, j)
+        } else {
+            (j, i)
+        }
+    };
+    let reason = blocked
+        .iter()
+        .find(|(a, b, _)| (*a, *b) == arc(0))
+        .or_else(|| blocked.iter().find(|(a, b, _)| *a == i || *b == i))
+        .map(|(_, _, e)| e.clone());
+    let ir_nodes = matrix::mission_nodes(mission);
+    let fixes: Vec<suggest::Fix> = isolated
+        .iter()
+        .map_while(|&(k, _)| suggest::isolated(mission, &ir_nodes, k, wind))
+        .collect();
+    let help = if fixes.len() == isolated.len() {
+        let list: Vec<String> = fixes.iter().map(ToString::to_string).collect();
+        format!(
+            "{}: this gives every such point a trajectory out and in, in the forecast wind",
+            list.join("; ")
+        )
+    } else {
+        "in the forecast wind the vehicle cannot leave or reach this configuration without \
+         entering an obstacle's clearance, and no nearby heading or position was found to free \
+         it: move the point away from the obstacle, or lower the clearance"
+            .to_string()
+    };
+    Err(PlanError::Isolated(Box::new(Isolated {
+        point: nodes[i].name.clone(),
+        direction,
+        reason,
+        others: isolated[1..]
+            .iter()
+            .map(|&(k, _)| nodes[k].name.clone())
+            .collect(),
+        fixes: if fixes.len() == isolated.len() {
+            fixes
+        } else {
+            Vec::new()
+        },
+        help,
+    })))
 }
 
 /// The router on the matrix: tours as lists of node indices (base excluded).

@@ -2,6 +2,7 @@
 
 mod annotations;
 mod cli;
+mod corpus;
 mod diagnostics;
 mod examples;
 mod format;

@@ -75,7 +75,7 @@ fn end_to_end(path: &std::path::Path) -> Result<String, String> {
 }
 
 /// Tours from the base, within the budget, every point once (waypoints: in order).
-fn check_points(mission: &Mission, plan: &Plan) -> Result<(), String> {
+pub(crate) fn check_points(mission: &Mission, plan: &Plan) -> Result<(), String> {
     let points = plan.nodes.len() - 1;
     let mut seen = vec![0usize; plan.nodes.len()];
     for tour in &plan.tours {
@@ -140,7 +140,7 @@ fn check_points(mission: &Mission, plan: &Plan) -> Result<(), String> {
 
 /// Every leg passes the independent checker on its own problem: limits to 1e-9, boundary
 /// configurations to 1e-6, clearance (the planners' acceptance tolerance).
-fn check_samples(mission: &Mission, plan: &Plan) -> Result<(), String> {
+pub(crate) fn check_samples(mission: &Mission, plan: &Plan) -> Result<(), String> {
     let wind = WindField::new(&mission.wind);
     for tour in &plan.tours {
         for leg in &tour.legs {

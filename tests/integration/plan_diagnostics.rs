@@ -5,6 +5,7 @@
 
 use missionc::control::autopilot::AutopilotError;
 use missionc::control::rclf::SynthesisError;
+use missionc::ir::Task;
 use missionc::model::airship::TrimError;
 use missionc::plan::collocation::CollocationError;
 use missionc::plan::compile::LegFailure;
@@ -32,21 +33,27 @@ fn viaduct_point_mass() -> String {
 #[test]
 fn isolated_point() {
     let source = viaduct_point_mass();
-    let mission = missionc::check_source(&source).mission.expect("checks");
+    let mut mission = missionc::check_source(&source).mission.expect("checks");
     // P1-west: 1 m outside the clearance, facing the pier, with the 0.3 m/s forecast wind
     // (1.4 x under the deck) pushing toward it.
     let e = missionc::plan::compile(&mission).expect_err("P1-west is isolated");
-    match &e {
-        PlanError::Isolated {
-            point,
-            direction,
-            reason,
-        } => {
-            assert_eq!((point.as_str(), *direction), ("P1-west", "leaves"));
-            assert!(reason.is_some());
-        }
-        other => panic!("expected an isolated point, got {other:?}"),
-    }
+    let PlanError::Isolated(isolated) = &e else {
+        panic!("expected an isolated point, got {e:?}");
+    };
+    assert_eq!(
+        (isolated.point.as_str(), isolated.direction),
+        ("P1-west", "leaves")
+    );
+    assert!(isolated.reason.is_some() && isolated.others.is_empty());
+    // The help's change, applied, makes the mission plan.
+    let fixes = &isolated.fixes;
+    assert_eq!(fixes.len(), 1);
+    let Task::Inspect(points) = &mut mission.task else {
+        panic!("an inspection");
+    };
+    let p1_west = points.iter_mut().find(|p| p.name == "P1-west");
+    fixes[0].apply(p1_west.expect("P1-west"));
+    missionc::plan::compile(&mission).expect("the suggested change plans");
     insta::assert_snapshot!("plan__isolated_point", render(&source, e));
 }
 

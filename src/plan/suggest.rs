@@ -1,0 +1,231 @@
+//! The changes a planning diagnostic suggests, found by trying them: a diagnostic's help must
+//! name a change that makes the mission plan, so the planner makes it and checks it first.
+//!
+//! An isolated point (no trajectory leaves or reaches it in the forecast wind, typically a
+//! point mass facing a surface a metre or two outside the clearance, the wind toward it) is
+//! fixed by the smallest change that gives it a way out and a way in, to and from its nearest
+//! nodes, by the travel-time matrix's own legs (`matrix::entry`):
+//! 1. another heading (a vehicle that cannot stop flies through the point in that direction),
+//!    every 15 degrees, nearest first, at the point's speed, then at the slowest speed;
+//! 2. failing that, the point moved straight out from its nearest obstacle by 1, 2, 4 or 8 m.
+//!
+//! A vehicle that stops at its points (`hover::stops`) looks along the heading but does not
+//! fly it: only the move is tried. Candidates that the fail-fast test proves trapped (`reach`)
+//! are skipped without planning a leg.
+
+use super::geometric::reach::End;
+use super::geometric::route::trapped_end;
+use super::geometric::Options;
+use super::matrix;
+use super::{hover, LegProblem};
+use crate::ir::{Configuration, Mission, Node};
+use crate::wind::WindField;
+use nalgebra::{Vector2, Vector3};
+
+/// A change to one point of the mission.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fix {
+    pub point: String,
+    pub change: Change,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Change {
+    /// Write the point with this heading (and speed).
+    Heading { heading_rad: f64, speed_mps: f64 },
+    /// Move the point here.
+    Position { position_m: Vector3<f64> },
+}
+
+impl std::fmt::Display for Fix {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.change {
+            Change::Heading {
+                heading_rad,
+                speed_mps,
+            } => write!(
+                f,
+                "write `{}` with `heading {} deg speed {} m/s`",
+                self.point,
+                round(heading_rad.to_degrees().rem_euclid(360.0), 0),
+                round(speed_mps, 2)
+            ),
+            Change::Position { position_m: p } => write!(
+                f,
+                "move `{}` to `at ({}, {}, {}) m`",
+                self.point,
+                round(p.x, 2),
+                round(p.y, 2),
+                round(p.z, 2)
+            ),
+        }
+    }
+}
+
+/// `x` to `decimals` decimals, without trailing zeros.
+fn round(x: f64, decimals: usize) -> String {
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+impl Fix {
+    /// The point as the fix writes it (the rounding of the help's text applied, so that what
+    /// the help says is what was checked).
+    pub fn apply(&self, node: &mut Node) {
+        match self.change {
+            Change::Heading {
+                heading_rad,
+                speed_mps,
+            } => {
+                node.config.heading_rad =
+                    crate::ir::normalise_heading(heading_rad.to_degrees().round().to_radians());
+                node.config.speed_mps = (speed_mps * 100.0).round() / 100.0;
+            }
+            Change::Position { position_m } => {
+                node.config.position_m = position_m.map(|x| (x * 100.0).round() / 100.0);
+            }
+        }
+    }
+}
+
+/// Nodes a candidate is tried against: the nearest others and the base.
+const NEIGHBOURS: usize = 3;
+
+/// Candidates planned (those the fail-fast test does not reject), at most.
+const PLANNED: usize = 8;
+
+/// The smallest change that gives `nodes[i]` (not the base) a trajectory out to and one in
+/// from its nearest nodes, in every segment of the forecast (the point may be flown at any
+/// time); `None` when no candidate does (module doc).
+pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) -> Option<Fix> {
+    let starts: Vec<f64> = std::iter::once(0.0).chain(wind.switching_times()).collect();
+    let node = nodes[i];
+    let limits = &mission.limits;
+    let near = neighbours(nodes, i);
+    let options = Options::default();
+    let trapped = |c: &Configuration, start_s: f64| {
+        let p = LegProblem {
+            from: *c,
+            to: *c,
+            limits,
+            wind,
+            start_s,
+            obstacles: &mission.obstacles,
+        };
+        trapped_end(&p, c, End::Departure, &options).is_some()
+            || trapped_end(&p, c, End::Arrival, &options).is_some()
+    };
+    let works = |candidate: &Node, planned: &mut usize| {
+        let stops = hover::stops(mission);
+        if starts
+            .iter()
+            .any(|&t| !stops && trapped(&candidate.config, t))
+            || *planned >= PLANNED
+        {
+            return false;
+        }
+        *planned += 1;
+        let entry = |a: (&Node, bool), b: (&Node, bool), t: f64| {
+            matrix::entry(mission, wind, a, b, t).is_ok()
+        };
+        starts.iter().all(|&t| {
+            near.iter()
+                .any(|&j| entry((candidate, i == 0), (nodes[j], j == 0), t))
+                && near
+                    .iter()
+                    .any(|&j| entry((nodes[j], j == 0), (candidate, i == 0), t))
+        })
+    };
+    let fixed = |change: Change| {
+        let fix = Fix {
+            point: node.name.clone(),
+            change,
+        };
+        let mut candidate = node.clone();
+        fix.apply(&mut candidate);
+        (fix, candidate)
+    };
+    let mut planned = 0;
+    if !hover::stops(mission) {
+        let speeds = [node.config.speed_mps, limits.speed_mps.min];
+        for (k, speed_mps) in speeds.iter().enumerate() {
+            for step in 1..=12 {
+                for sign in [1.0, -1.0] {
+                    if step == 12 && sign < 0.0 {
+                        continue;
+                    }
+                    let heading_rad =
+                        node.config.heading_rad + sign * (15.0 * step as f64).to_radians();
+                    if k == 1 && (*speed_mps - node.config.speed_mps).abs() < 1e-9 {
+                        continue;
+                    }
+                    let (fix, candidate) = fixed(Change::Heading {
+                        heading_rad,
+                        speed_mps: *speed_mps,
+                    });
+                    if works(&candidate, &mut planned) {
+                        return Some(fix);
+                    }
+                }
+            }
+        }
+    }
+    // Straight out from the nearest obstacle (the horizontal gradient of its distance).
+    let p = node.config.position_m;
+    let nearest = mission
+        .obstacles
+        .items
+        .iter()
+        .min_by(|a, b| a.shape.distance(&p).total_cmp(&b.shape.distance(&p)))?;
+    let h = 0.01;
+    let d = |q: Vector3<f64>| nearest.shape.distance(&q);
+    let grad = Vector2::new(
+        d(p + Vector3::new(h, 0.0, 0.0)) - d(p - Vector3::new(h, 0.0, 0.0)),
+        d(p + Vector3::new(0.0, h, 0.0)) - d(p - Vector3::new(0.0, h, 0.0)),
+    );
+    if grad.norm() < 1e-9 {
+        return None;
+    }
+    let away = grad.normalize();
+    let clear = |q: &Vector3<f64>| {
+        mission
+            .obstacles
+            .items
+            .iter()
+            .all(|o| o.shape.distance(q) >= mission.obstacles.clearance_m + 0.5)
+    };
+    let mut planned = 0;
+    for metres in [1.0, 2.0, 4.0, 8.0] {
+        let q = p + Vector3::new(away.x, away.y, 0.0) * metres;
+        if !clear(&q) {
+            continue;
+        }
+        let (fix, candidate) = fixed(Change::Position { position_m: q });
+        if works(&candidate, &mut planned) {
+            return Some(fix);
+        }
+    }
+    None
+}
+
+/// The nearest nodes to `nodes[i]` and the base.
+fn neighbours(nodes: &[&Node], i: usize) -> Vec<usize> {
+    let node = nodes[i];
+    let mut near: Vec<usize> = (0..nodes.len()).filter(|&j| j != i).collect();
+    let distance = |j: usize| (nodes[j].config.position_m - node.config.position_m).norm();
+    near.sort_by(|&a, &b| distance(a).total_cmp(&distance(b)));
+    near.truncate(NEIGHBOURS);
+    if !near.contains(&0) && i != 0 {
+        near.push(0);
+    }
+    near
+}
