@@ -229,7 +229,8 @@ pub enum PlanError {
 /// point and the changes that free them.
 #[derive(Debug, Clone, PartialEq, Error, Diagnostic)]
 #[error(
-    "no trajectory {direction} `{point}`{}{}",
+    "no trajectory {direction} `{point}`{}{}{}",
+    from_s.map(|t| format!(" in the forecast from {t} s")).unwrap_or_default(),
     reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default(),
     if others.is_empty() {
         String::new()
@@ -245,6 +246,8 @@ pub enum PlanError {
 pub struct Isolated {
     pub point: String,
     pub direction: &'static str,
+    /// When only the forecast segment from this time isolates it (a leg planned then failed).
+    pub from_s: Option<f64>,
     pub reason: Option<GeometricError>,
     /// The other points no trajectory leaves or reaches.
     pub others: Vec<String>,

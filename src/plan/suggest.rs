@@ -21,6 +21,7 @@ use super::{hover, LegProblem};
 use crate::ir::{Configuration, Mission, Node};
 use crate::wind::WindField;
 use nalgebra::{Vector2, Vector3};
+use rayon::prelude::*;
 
 /// A change to one point of the mission.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,7 +99,7 @@ impl Fix {
 }
 
 /// Nodes a candidate is tried against: the nearest others and the base.
-const NEIGHBOURS: usize = 3;
+const NEIGHBOURS: usize = 2;
 
 /// Candidates planned (those the fail-fast test does not reject), at most.
 const PLANNED: usize = 8;
@@ -137,13 +138,21 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
         let entry = |a: (&Node, bool), b: (&Node, bool), t: f64| {
             matrix::entry(mission, wind, a, b, t).is_ok()
         };
-        starts.iter().all(|&t| {
-            near.iter()
-                .any(|&j| entry((candidate, i == 0), (nodes[j], j == 0), t))
-                && near
-                    .iter()
-                    .any(|&j| entry((nodes[j], j == 0), (candidate, i == 0), t))
-        })
+        // Every (forecast, neighbour) pair at once, in parallel: a way out in every forecast,
+        // then a way in.
+        let ways = |out: bool| {
+            starts.par_iter().all(|&t| {
+                near.par_iter().any(|&j| {
+                    let (c, n) = ((candidate, i == 0), (nodes[j], j == 0));
+                    if out {
+                        entry(c, n, t)
+                    } else {
+                        entry(n, c, t)
+                    }
+                })
+            })
+        };
+        ways(true) && ways(false)
     };
     let fixed = |change: Change| {
         let fix = Fix {

@@ -3,10 +3,12 @@
 //!
 //! 1. The matrix: the fast generator between every ordered pair of nodes, in the forecast wind
 //!    of the mission's start (`plan::matrix`). A pair it cannot connect is a forbidden arc,
-//!    priced above the endurance so that no feasible tour uses it. When the forecast changes
-//!    during the flight, an arc is priced in the slowest forecast segment the flight may fly
-//!    it in (a matrix per segment starting within the flight's estimated span, the largest
-//!    entry kept): a leg planned later in a stronger wind then finds no arc priced in the calm.
+//!    priced above the endurance so that no feasible tour uses it. When the forecast changes,
+//!    an arc is priced in the slowest forecast segment that has a trajectory for it (a matrix
+//!    per segment, the largest entry kept): a leg planned later in a stronger wind then finds
+//!    no arc priced in the calm. A point some segment isolates is routed optimistically (the
+//!    router has no time windows); when a leg of it fails in that segment, the plan says so,
+//!    with every such point and the changes that free them in every forecast.
 //! 2. The routing (`route::solve`): every point once, tours from and to the base, each tour's
 //!    travel plus dwell within the endurance, total time minimal. Two searches run in
 //!    parallel, from the mission's seed and from a second seed derived from it, and the
@@ -65,14 +67,12 @@ pub fn inspection_tours(
 ) -> Result<(Vec<Tour>, TravelTimes), PlanError> {
     let report = |stage, done, total| progress(Progress { stage, done, total });
     report(Stage::Matrix, 0, 1);
-    let mut times = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, 0.0);
-    isolated_points(mission, wind, nodes, &times.seconds, &times.blocked)?;
-    later_forecasts(mission, nodes, wind, &mut times)?;
+    let (times, segments) = forecast_matrices(mission, wind);
     report(Stage::Matrix, 1, 1);
     // Why each arc is forbidden: the matrices' reasons, then the legs that failed in their
     // own wind.
     let mut blocked = times.blocked.clone();
-    isolated_points(mission, wind, nodes, &times.seconds, &blocked)?;
+    isolated_points(mission, wind, nodes, &times.seconds, &blocked, &segments)?;
     let mut travel: Vec<Vec<Option<f64>>> = times.seconds.clone();
     let endurance = mission.vehicle.tour_budget_s().unwrap_or(f64::INFINITY);
     let mut round = 1;
@@ -94,7 +94,34 @@ pub fn inspection_tours(
             Ok(tours) => tours,
             // A leg with no trajectory at its own start (e.g. in a later, stronger forecast
             // than the matrix's): its arc is forbidden and the points routed again.
-            Err(Failed { from, to, error }) => {
+            Err(Failed {
+                from,
+                to,
+                start_s,
+                error,
+            }) => {
+                // A point no trajectory leaves (or reaches) in the forecast of the leg's start
+                // can only be flown in another one: said so, with every point some forecast
+                // isolates and the changes that free them in every forecast, rather than routed
+                // again until the rounds run out.
+                if let Some(segment) = segments.iter().rev().find(|s| s.from_s <= start_s) {
+                    let here = isolated(&segment.seconds);
+                    if here.contains(&(from, true)) || here.contains(&(to, false)) {
+                        let mut found = isolated_anywhere(&travel, &segments);
+                        // The failing leg's point first.
+                        found.sort_by_key(|&(i, leaves)| {
+                            !(i == from && leaves || i == to && !leaves)
+                        });
+                        return Err(isolated_error(
+                            mission,
+                            wind,
+                            nodes,
+                            &found,
+                            &segment.blocked,
+                            Some(segment.from_s),
+                        ));
+                    }
+                }
                 if round == MAX_ROUNDS {
                     return Err(error);
                 }
@@ -106,7 +133,7 @@ pub fn inspection_tours(
                 {
                     blocked.push((from, to, reason.clone()));
                 }
-                isolated_points(mission, wind, nodes, &travel, &blocked)?;
+                isolated_points(mission, wind, nodes, &travel, &blocked, &segments)?;
                 round += 1;
                 continue;
             }
@@ -135,41 +162,27 @@ pub fn inspection_tours(
     }
 }
 
-/// A forecast that changes during the flight: each arc is priced in the slowest of the
-/// forecast segments the flight may fly it in (module doc, 1). The flight's span is estimated
-/// from a first routing on the matrix of the start (its tours' travel, dwell and turnarounds,
-/// plus 50 %); every segment starting within it gets its matrix, and an arc is the slowest of
-/// them where they have one (forbidden when none has).
-fn later_forecasts(
-    mission: &Mission,
-    nodes: &[PlanNode],
-    wind: &WindField,
-    times: &mut TravelTimes,
-) -> Result<(), PlanError> {
-    let switches: Vec<f64> = wind.switching_times().collect();
-    if switches.is_empty() {
-        return Ok(());
-    }
-    let routes = route_points(mission, nodes, &times.seconds)?;
-    let mut end_s = 0.0;
-    for (k, r) in routes.iter().enumerate() {
-        if k > 0 {
-            end_s += mission.vehicle.turnaround_s;
-        }
-        let order: Vec<usize> = std::iter::once(0)
-            .chain(r.iter().copied())
-            .chain(std::iter::once(0))
-            .collect();
-        for w in order.windows(2) {
-            end_s += times.seconds[w[0]][w[1]].unwrap_or(0.0) + nodes[w[1]].dwell_s;
-        }
-    }
-    let horizon_s = 1.5 * end_s;
-    for at in switches.into_iter().filter(|&t| t < horizon_s) {
-        let later = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, at);
+/// The matrix of every forecast segment (the start's, then one per switching time), and the
+/// matrix routed on: an arc is priced in the slowest segment that has a trajectory for it, and
+/// forbidden only when none has (module doc, 1).
+fn forecast_matrices(mission: &Mission, wind: &WindField) -> (TravelTimes, Vec<Segment>) {
+    let starts: Vec<f64> = std::iter::once(0.0).chain(wind.switching_times()).collect();
+    let segments: Vec<Segment> = starts
+        .into_iter()
+        .map(|at| {
+            let t = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, at);
+            Segment {
+                from_s: at,
+                seconds: t.seconds,
+                blocked: t.blocked,
+            }
+        })
+        .collect();
+    let mut seconds = segments[0].seconds.clone();
+    for later in &segments[1..] {
         for (i, row) in later.seconds.iter().enumerate() {
             for (j, t) in row.iter().enumerate() {
-                let here = &mut times.seconds[i][j];
+                let here = &mut seconds[i][j];
                 *here = match (*here, t) {
                     (Some(a), Some(b)) => Some(a.max(*b)),
                     (a, b) => a.or(*b),
@@ -177,64 +190,92 @@ fn later_forecasts(
             }
         }
     }
-    // An arc is forbidden only when every segment forbids it (one a segment forbids is planned
-    // in its own wind, and forbidden then if it fails there: refinement, module doc).
-    times
-        .blocked
-        .retain(|(i, j, _)| times.seconds[*i][*j].is_none());
-    Ok(())
+    let mut blocked = segments[0].blocked.clone();
+    blocked.retain(|(i, j, _)| seconds[*i][*j].is_none());
+    (TravelTimes { seconds, blocked }, segments)
+}
+
+/// The travel times of one forecast segment (from `from_s` to the next switch), and why its
+/// forbidden arcs are.
+struct Segment {
+    from_s: f64,
+    seconds: Vec<Vec<Option<f64>>>,
+    blocked: Vec<(usize, usize, GeometricError)>,
 }
 
 /// A point no trajectory leaves (or reaches) cannot be in any tour: said with the
 /// generator's reason (`blocked`: why each forbidden arc is), before the router would report it
-/// by number, with every other such point and the changes that free them (`plan::suggest`, in
-/// the forecast of the mission's start).
+/// by number, with every other such point and the changes that free them (`plan::suggest`).
+///
+/// Only `travel` decides whether the mission fails here; the diagnostic then names every point
+/// some forecast segment isolates too, so that its changes free them all.
 fn isolated_points(
     mission: &Mission,
     wind: &WindField,
     nodes: &[PlanNode],
     travel: &[Vec<Option<f64>>],
     blocked: &[(usize, usize, GeometricError)],
+    segments: &[Segment],
 ) -> Result<(), PlanError> {
-    let n = nodes.len();
-    let mut isolated: Vec<(usize, &'static str)> = Vec::new();
-    for i in 1..n {
-        for (leave, direction) in [(true, "leaves"), (false, "reaches")] {
-            let arc = |j: usize| if leave { (i, j) } else { (j, i) };
-            let open = (0..n).filter(|&j| j != i).any(|j| {
-                let (a, b) = arc(j);
-                travel[a][b].is_some()
-            });
-            if !open {
-                isolated.push((i, direction));
-                break;
+    if isolated(travel).is_empty() {
+        return Ok(());
+    }
+    let found = isolated_anywhere(travel, segments);
+    Err(isolated_error(mission, wind, nodes, &found, blocked, None))
+}
+
+/// The points [`isolated`] by `travel`, then those some segment's matrix isolates.
+fn isolated_anywhere(travel: &[Vec<Option<f64>>], segments: &[Segment]) -> Vec<(usize, bool)> {
+    let mut found = isolated(travel);
+    for segment in segments {
+        for point in isolated(&segment.seconds) {
+            if !found.iter().any(|f| f.0 == point.0) {
+                found.push(point);
             }
         }
     }
-    let Some(&(i, direction)) = isolated.first() else {
-        return Ok(());
-    };
-    let arc = |j: usize| {
-        if direction == "leaves" {
-            (i, j)
-        } else {
-            (j, i)
-        }
-    };
+    found
+}
+
+/// The points (not the base) that `travel` gives no arc out of (`true`) or, else, into.
+fn isolated(travel: &[Vec<Option<f64>>]) -> Vec<(usize, bool)> {
+    let n = travel.len();
+    (1..n)
+        .filter_map(|i| {
+            let out = (0..n).any(|j| j != i && travel[i][j].is_some());
+            let into = (0..n).any(|j| j != i && travel[j][i].is_some());
+            (!out || !into).then_some((i, !out))
+        })
+        .collect()
+}
+
+/// The diagnostic of the isolated points `found` (`(node, leaves)`, see [`isolated`]), in the
+/// forecast from `from_s` when only that segment isolates them.
+fn isolated_error(
+    mission: &Mission,
+    wind: &WindField,
+    nodes: &[PlanNode],
+    found: &[(usize, bool)],
+    blocked: &[(usize, usize, GeometricError)],
+    from_s: Option<f64>,
+) -> PlanError {
+    let (i, leaves) = found[0];
+    let arc = |j: usize| if leaves { (i, j) } else { (j, i) };
     let reason = blocked
         .iter()
         .find(|(a, b, _)| (*a, *b) == arc(0))
         .or_else(|| blocked.iter().find(|(a, b, _)| *a == i || *b == i))
         .map(|(_, _, e)| e.clone());
     let ir_nodes = matrix::mission_nodes(mission);
-    let fixes: Vec<suggest::Fix> = isolated
+    let fixes: Vec<suggest::Fix> = found
         .iter()
         .map_while(|&(k, _)| suggest::isolated(mission, &ir_nodes, k, wind))
         .collect();
-    let help = if fixes.len() == isolated.len() {
+    let all = fixes.len() == found.len();
+    let help = if all {
         let list: Vec<String> = fixes.iter().map(ToString::to_string).collect();
         format!(
-            "{}: this gives every such point a trajectory out and in, in the forecast wind",
+            "{}: this gives every such point a trajectory out and in, in every forecast wind",
             list.join("; ")
         )
     } else {
@@ -243,21 +284,18 @@ fn isolated_points(
          it: move the point away from the obstacle, or lower the clearance"
             .to_string()
     };
-    Err(PlanError::Isolated(Box::new(Isolated {
+    PlanError::Isolated(Box::new(Isolated {
         point: nodes[i].name.clone(),
-        direction,
+        direction: if leaves { "leaves" } else { "reaches" },
+        from_s,
         reason,
-        others: isolated[1..]
+        others: found[1..]
             .iter()
             .map(|&(k, _)| nodes[k].name.clone())
             .collect(),
-        fixes: if fixes.len() == isolated.len() {
-            fixes
-        } else {
-            Vec::new()
-        },
+        fixes: if all { fixes } else { Vec::new() },
         help,
-    })))
+    }))
 }
 
 /// The router on the matrix: tours as lists of node indices (base excluded).
@@ -317,10 +355,11 @@ fn route_points(
     Ok(solution.routes)
 }
 
-/// A leg of a tour that has no trajectory, and its arc.
+/// A leg of a tour that has no trajectory: its arc, its start (mission time, s) and why.
 struct Failed {
     from: usize,
     to: usize,
+    start_s: f64,
     error: PlanError,
 }
 
@@ -396,9 +435,11 @@ fn fly_tours(
         let done = |n: usize| legs_done(before + n);
         // The first leg that fails, kept with its arc.
         let failed = std::cell::RefCell::new(None);
-        let keep = |from: usize, to: usize, r: Result<PlannedLeg, PlanError>| {
+        let keep = |from: usize, to: usize, start_s: f64, r: Result<PlannedLeg, PlanError>| {
             if let Err(e) = &r {
-                failed.borrow_mut().get_or_insert((from, to, e.clone()));
+                failed
+                    .borrow_mut()
+                    .get_or_insert((from, to, start_s, e.clone()));
             }
             r
         };
@@ -407,12 +448,12 @@ fn fly_tours(
                 nodes,
                 order,
                 clock_s,
-                |from, to, _| {
+                |from, to, start_s| {
                     let leg = cache
                         .get(&(from, to))
                         .cloned()
                         .unwrap_or_else(|| timeless_leg(from, to));
-                    keep(from, to, leg)
+                    keep(from, to, start_s, leg)
                 },
                 &done,
             )
@@ -431,20 +472,22 @@ fn fly_tours(
                         start_s,
                         OnCollocationFailure::KeepFast,
                     );
-                    keep(from, to, leg)
+                    keep(from, to, start_s, leg)
                 },
                 &done,
             )
         };
+        // Every failure goes through `keep`, which holds the first.
         let tour = match (tour, failed.into_inner()) {
             (Ok(tour), _) => tour,
-            (Err(_), Some((from, to, error))) => return Err(Failed { from, to, error }),
-            (Err(error), None) => {
+            (Err(error), first) => {
+                let (from, to, start_s, error) = first.unwrap_or((0, 0, clock_s, error));
                 return Err(Failed {
-                    from: 0,
-                    to: 0,
+                    from,
+                    to,
+                    start_s,
                     error,
-                })
+                });
             }
         };
         before += tour.legs.len();

@@ -1,7 +1,8 @@
 //! The windings of one wind hypothesis, solved by grid continuation and screened on the
 //! coarse grid.
 //!
-//! 1. Coarse grid (`N / COARSE_DIVISOR` intervals, from the caller's starting point): the
+//! 1. Coarse grid (`N / COARSE_DIVISOR` intervals, from the caller's starting point and from
+//!    the straight-line policy, the faster kept): the
 //!    winding with the shortest turn first, then in parallel the others whose turn alone
 //!    (at the largest turn rate, a lower bound on their duration) is shorter than its coarse
 //!    duration with the screening margin; those whose turn is shorter than the leg's lower
@@ -151,7 +152,11 @@ impl<'a> Leg<'a> {
         }
     }
 
-    /// The coarse optimum of winding `k`: iterations, and its duration and samples.
+    /// The coarse optimum of winding `k`: iterations, and its duration and samples. With a
+    /// caller's starting point (the fast generator's leg), the coarse program is also solved
+    /// from the straight-line policy, and the faster optimum kept: a poor fast leg (a long
+    /// detour at close range) can lead the SQP to a local optimum far above the one the
+    /// straight line finds (issue 18: 5 of 100 close-range pairs, up to 3 times slower).
     fn coarse(&self, hyp: usize, n: usize, k: i32) -> (usize, Result<Coarse, CollocationError>) {
         let (nlp, chi_f) = self.program(hyp, n, k);
         let s = sqp::Settings {
@@ -160,13 +165,24 @@ impl<'a> Leg<'a> {
             tol_step: COARSE_TOL,
             ..settings(self.options)
         };
-        match self.run(&nlp, chi_f, self.guess, &s) {
+        let from = |start: Option<&Trajectory>| match self.run(&nlp, chi_f, start, &s) {
             Ok(out) => (
                 out.iterations,
                 Ok((nlp.tr.total(&out.z), trajectory_of(&nlp, &out.z))),
             ),
             Err(f) => failure(f, hyp, k),
+        };
+        if self.guess.is_none() {
+            return from(None);
         }
+        let ((warm_it, warm), (line_it, line)) = rayon::join(|| from(self.guess), || from(None));
+        let best = match (warm, line) {
+            (Ok(w), Ok(l)) => Ok(if l.0 < w.0 { l } else { w }),
+            (Ok(w), Err(_)) => Ok(w),
+            (Err(_), Ok(l)) => Ok(l),
+            (Err(e), Err(_)) => Err(e),
+        };
+        (warm_it + line_it, best)
     }
 
     /// Winding `k` on the fine grid from `start`, checked (re-integration, `verify`); a

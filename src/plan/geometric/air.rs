@@ -42,6 +42,8 @@ pub(crate) struct AirBase {
 #[derive(Debug, Clone, Copy)]
 struct Climb {
     at: usize,
+    /// The path's fastest airspeed, m/s: the ramps' slope is the climb-rate limit over it.
+    peak_mps: f64,
     loop_m: f64,
     gamma0_rad: f64,
     gammaf_rad: f64,
@@ -97,9 +99,11 @@ pub(crate) fn air_base(
             }
             let loop_m = std::f64::consts::TAU * fastest / env.turn_left_radps;
             let dz_m = to_m.z - from.position_m.z;
+            // The ramps' slope per metre keeps gamma_dot within its limit at the path's fastest
+            // speed (`vertical`), and so everywhere on it, circles included (flown there).
             let (circles, profile) = vertical::design_with_loops(
                 v,
-                env.speed_max_mps,
+                fastest,
                 from.path_angle_rad,
                 to.path_angle_rad,
                 dz_m,
@@ -108,6 +112,7 @@ pub(crate) fn air_base(
             )?;
             Some(Climb {
                 at,
+                peak_mps: fastest,
                 loop_m,
                 gamma0_rad: from.path_angle_rad,
                 gammaf_rad: to.path_angle_rad,
@@ -138,15 +143,8 @@ pub(crate) fn air_leg_from(
         (Some(v), Some(c)) => {
             let (circles, profile) = if c.circles < min_circles {
                 let longer = base.total_m + f64::from(min_circles) * c.loop_m;
-                let p = vertical::design(
-                    v,
-                    env.speed_max_mps,
-                    c.gamma0_rad,
-                    c.gammaf_rad,
-                    c.dz_m,
-                    longer,
-                )
-                .ok_or(GeometricError::AltitudeUnreachable { dz_m: c.dz_m })?;
+                let p = vertical::design(v, c.peak_mps, c.gamma0_rad, c.gammaf_rad, c.dz_m, longer)
+                    .ok_or(GeometricError::AltitudeUnreachable { dz_m: c.dz_m })?;
                 (min_circles, p)
             } else {
                 (c.circles, c.profile)

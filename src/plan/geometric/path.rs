@@ -9,8 +9,8 @@ use crate::model::kinematic::closed_form;
 /// Planar state `[x, y, chi, V]`.
 pub type State2 = [f64; 4];
 
-/// Enough for two joined legs of seven pieces (spiral 2 + straight 3 + spiral 2) and a loop.
-pub const MAX_PIECES: usize = 16;
+/// Enough for two joined legs of nine pieces (spiral 3 + straight 3 + spiral 3) and a loop.
+pub const MAX_PIECES: usize = 20;
 
 /// One stretch of constant controls.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

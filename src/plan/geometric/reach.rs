@@ -1,17 +1,15 @@
 //! Fail-fast test of trapped departures and arrivals: a cheap, conservative proof that every
-//! trajectory this generator can build (any family, any detour) leaving the start
-//! configuration, or reaching the target one, in the leg's steady wind, enters an obstacle's
-//! clearance region. When it holds no detour can help, and the leg is `PathBlocked` at once
-//! instead of after the whole detour search (typically an inspection point a metre or two
-//! outside the clearance, facing the structure, with the wind pushing toward it: `V_min > 0`
-//! forbids hovering in place).
+//! trajectory of the kinematic model (thesis 4.24, within the limits; so every one this
+//! generator can build, any family, any detour) leaving the start configuration, or reaching
+//! the target one, in the leg's steady wind, enters an obstacle's clearance region. When it
+//! holds no detour can help, and the leg is `Trapped` at once instead of after the whole
+//! detour search (typically an inspection point a metre or two outside the clearance, facing
+//! the structure, with the wind pushing toward it: `V_min > 0` forbids hovering in place).
 //!
 //! The proof (derived here). Over a step `[t_j, t_j+1]` from the start, the heading lies in
 //! `[chi0 + w- t, chi0 + w+ t]` and the airspeed in `[max(V_min, V0 + a- t), min(V_max, V0 +
-//! a+ t)]` at `t = t_j+1` (the ranges only widen: valid for the whole step). The path angle
-//! changes by at most `k = max |gamma_dot| / V_max` per metre of horizontal air path (the
-//! generator's ramps, `vertical`; physically it could change by `gamma_dot_max` per second, so
-//! this part is specific to the generator), and that path is at most `int V_hi dt` long. For a
+//! a+ t)]` at `t = t_j+1` (the ranges only widen: valid for the whole step), and the path
+//! angle in `[gamma0 - k t, gamma0 + k t]` within its limits, `k = max |gamma_dot|`. For a
 //! unit horizontal direction `n`, the support of the ground velocity set along `n` bounds
 //! `n . (p(t) - p0)` from below (`c(T)`, summed over the steps), and along `n_perp` and `z` from
 //! both sides; the running extremes over `[0, T]` bound the whole path so far. If `c(T) > 0`
@@ -134,12 +132,12 @@ pub fn trapped(
         End::Arrival => (-1.0, (-w_hi, -w_lo), (-a_hi, -a_lo)),
     };
     let chi0 = c.heading_rad + if sign > 0.0 { 0.0 } else { PI };
-    // The generator's path angle changes by at most `k = max |gamma_dot| / V_max` per metre of
-    // horizontal air path (`vertical`: ramps of slope gamma_dot_max / V_max), both ways in time.
+    // The path angle changes by at most `k = max |gamma_dot|` per second, both ways in time
+    // (the model's own limit, so the proof holds for any of its trajectories).
     let (gamma_lim, k) = match &limits.vertical {
         Some(v) => (
             (v.path_angle_rad.min, v.path_angle_rad.max),
-            v.climb_rate_radps.max.max(-v.climb_rate_radps.min) / v_max,
+            v.climb_rate_radps.max.max(-v.climb_rate_radps.min),
         ),
         None => ((0.0, 0.0), 0.0),
     };
@@ -170,16 +168,13 @@ pub fn trapped(
     if near.is_empty() {
         return None;
     }
-    // Upper bound of the horizontal air path flown by the end of the step.
-    let mut path_m = 0.0;
     let sets: Vec<StepSet> = (1..=STEPS)
         .map(|j| {
             let t = dt * j as f64;
             let v_lo = v_min.max(c.speed_mps + accel.0 * t).min(v_max);
             let v_hi = v_max.min(c.speed_mps + accel.1 * t).max(v_min);
-            path_m += v_hi * dt;
-            let g_lo = gamma_lim.0.max(c.path_angle_rad - k * path_m);
-            let g_hi = gamma_lim.1.min(c.path_angle_rad + k * path_m);
+            let g_lo = gamma_lim.0.max(c.path_angle_rad - k * t);
+            let g_hi = gamma_lim.1.min(c.path_angle_rad + k * t);
             let (g_lo, g_hi) = (g_lo.min(g_hi), g_hi.max(g_lo));
             let cos_min = g_lo.cos().min(g_hi.cos());
             let cos_max = if g_lo <= 0.0 && g_hi >= 0.0 {

@@ -38,10 +38,10 @@ pub struct Search {
 }
 
 /// The spiral variants tried at each end.
-const RAMPS: [Ramp; 3] = [Ramp::Hold, Ramp::Fast, Ramp::Slow];
+const RAMPS: [Ramp; 4] = [Ramp::Hold, Ramp::Fast, Ramp::Slow, Ramp::Dip];
 
-/// Number of combinations: 4 turn pairs x 3 initial ramps x 3 final ramps x 2 windings.
-pub const FAMILIES: usize = 72;
+/// Number of combinations: 4 turn pairs x 4 initial ramps x 4 final ramps x 2 windings.
+pub const FAMILIES: usize = 128;
 
 impl Default for Search {
     fn default() -> Self {

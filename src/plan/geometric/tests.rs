@@ -605,10 +605,9 @@ fn trapped_bridge() -> crate::ir::Mission {
 fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
     // Every bridge pair the fail-fast test (`reach`) proves trapped is blocked by the exhaustive
     // search too (every family, the corridor with its escapes, the escape maneuvers); and the
-    // viaduct's. The exhaustive search takes
-    // about 0.25 s per blocked pair in release: in debug builds only the first blocked pair of
-    // each start node is searched (the test proves departures and arrivals one node at a time),
-    // all of them with `cargo test --release`.
+    // viaduct's. The exhaustive search takes about 0.5 s per blocked pair in release, 5 s in
+    // debug builds: there only the first proven pair is searched, all of them with
+    // `cargo test --release`.
     let all = !cfg!(debug_assertions);
     let exhaustive = Options {
         fail_fast: false,
@@ -624,7 +623,7 @@ fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
         for (i, a) in nodes.iter().enumerate() {
             let mut searched = false;
             for (j, b) in nodes.iter().enumerate() {
-                if i == j || (searched && !all) {
+                if i == j || (searched && !all) || (checked > 0 && !all) {
                     continue;
                 }
                 let p = problem(
@@ -651,7 +650,8 @@ fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
         }
     }
     eprintln!("{checked} blocked pairs confirmed by the exhaustive search");
-    // The trapped bridge's four faces give at least one each (the viaduct's P1-west is not
-    // proven: the exhaustive search decides it).
-    assert!(checked >= 4, "{checked}");
+    // Three of the trapped bridge's four faces are proven (the proof's path-angle bound is
+    // the model's per second, so a face a dive could leave is not; nor is the viaduct's
+    // P1-west: the exhaustive search decides them).
+    assert!(checked >= if all { 3 } else { 1 }, "{checked}");
 }

@@ -36,9 +36,14 @@ pub enum Ramp {
     /// No ramp: a circle arc at the anchor's speed (beyond the thesis: the Dubins circle, which
     /// turns tighter than the V_max ramp without the detour through V_min).
     Hold,
+    /// Two ramps: toward V_min, then back toward V_max (beyond the thesis: a turn tightened in
+    /// its middle; flown forward, a final spiral brakes from V_max to V_min and speeds up to
+    /// V_f, the minimum-time shape of a close-range final turn, issue 18).
+    Dip,
 }
 
-/// A spiral: at most two pieces (the ramp, then the circle at the bound), anchored at one end.
+/// A spiral: at most three pieces (the ramp, a second ramp for [`Ramp::Dip`], then the circle
+/// at the bound), anchored at one end.
 #[derive(Debug, Clone, Copy)]
 pub struct Spiral {
     /// The fixed end: the start configuration (initial spiral) or the final one (final spiral).
@@ -46,13 +51,18 @@ pub struct Spiral {
     turn_rate_radps: f64,
     accel_mps2: f64,
     ramp_s: f64,
-    /// The state where the ramp meets the circle.
+    /// The state where the first ramp meets the second one (or the circle).
     knee: State2,
+    /// The second ramp (zero long but for [`Ramp::Dip`]) and where it meets the circle.
+    accel2_mps2: f64,
+    ramp2_s: f64,
+    knee2: State2,
     /// +1 for an initial spiral (flown forward from the anchor), -1 for a final one.
     sense: f64,
-    /// (sin, cos) of the anchor's and the knee's headings.
+    /// (sin, cos) of the anchor's and the knees' headings.
     anchor_sc: (f64, f64),
     knee_sc: (f64, f64),
+    knee2_sc: (f64, f64),
     /// 1 / turn rate, s/rad.
     inv_w: f64,
 }
@@ -78,40 +88,55 @@ impl Spiral {
         ramp: Ramp,
         sense: f64,
     ) -> Self {
-        let bound = match ramp {
-            Ramp::Fast => env.speed_max_mps,
-            Ramp::Slow => env.speed_min_mps,
-            Ramp::Hold => anchor[3],
+        let (bound, bound2) = match ramp {
+            Ramp::Fast => (env.speed_max_mps, None),
+            Ramp::Slow => (env.speed_min_mps, None),
+            Ramp::Hold => (anchor[3], None),
+            Ramp::Dip => (env.speed_min_mps, Some(env.speed_max_mps)),
         };
         // Forward in time the initial spiral goes anchor speed -> bound; the final one
         // bound -> anchor speed. `a` is the forward acceleration either way.
-        let dv = sense * (bound - anchor[3]);
-        let accel = if dv > 0.0 {
-            env.accel_up_mps2
-        } else if dv < 0.0 {
-            env.accel_down_mps2
-        } else {
-            0.0
+        let ramp_to = |from: f64, to: f64| {
+            let dv = sense * (to - from);
+            let accel = if dv > 0.0 {
+                env.accel_up_mps2
+            } else if dv < 0.0 {
+                env.accel_down_mps2
+            } else {
+                0.0
+            };
+            (accel, if accel == 0.0 { 0.0 } else { dv / accel })
         };
-        let ramp_s = if accel == 0.0 { 0.0 } else { dv / accel };
+        let (accel, ramp_s) = ramp_to(anchor[3], bound);
+        let (accel2, ramp2_s) = bound2.map_or((0.0, 0.0), |b| ramp_to(bound, b));
         let mut spiral = Spiral {
             anchor: *anchor,
             turn_rate_radps: w,
             accel_mps2: accel,
             ramp_s,
             knee: *anchor,
+            accel2_mps2: accel2,
+            ramp2_s,
+            knee2: *anchor,
             sense,
             anchor_sc,
             knee_sc: anchor_sc,
+            knee2_sc: anchor_sc,
             inv_w: 1.0 / w,
         };
-        if ramp_s > 0.0 {
-            // The knee by the closed form from the anchor (one sin_cos, for its heading).
-            let chi = anchor[2] + w * sense * ramp_s;
+        // The knees by the closed form (one sin_cos each, for its heading).
+        let knee_at = |spiral: &Spiral, t: f64| {
+            let chi = anchor[2] + w * sense * t;
             let sc = chi.sin_cos();
-            let (x, y, v) = spiral.free_end_fast(ramp_s, sc.0, sc.1);
-            spiral.knee = [x, y, chi, v];
-            spiral.knee_sc = sc;
+            let (x, y, v) = spiral.free_end_fast(t, sc.0, sc.1);
+            ([x, y, chi, v], sc)
+        };
+        if ramp_s > 0.0 {
+            (spiral.knee, spiral.knee_sc) = knee_at(&spiral, ramp_s);
+        }
+        (spiral.knee2, spiral.knee2_sc) = (spiral.knee, spiral.knee_sc);
+        if ramp2_s > 0.0 {
+            (spiral.knee2, spiral.knee2_sc) = knee_at(&spiral, ramp_s + ramp2_s);
         }
         spiral
     }
@@ -128,12 +153,20 @@ impl Spiral {
     /// The free end after a spiral of `t` seconds: the end of an initial spiral, the start of a
     /// final one.
     pub fn free_end(&self, t: f64) -> State2 {
+        let (from, a, tau) = self.segment(t);
+        let p = Piece::new(tau, self.turn_rate_radps, a);
+        propagate(from, &p, self.sense * tau)
+    }
+
+    /// The piece of the spiral `t` seconds from the anchor falls on: its start state, its
+    /// acceleration, and the time into it.
+    fn segment(&self, t: f64) -> (&State2, f64, f64) {
         if t <= self.ramp_s {
-            let p = Piece::new(t, self.turn_rate_radps, self.accel_mps2);
-            propagate(&self.anchor, &p, self.sense * t)
+            (&self.anchor, self.accel_mps2, t)
+        } else if t <= self.ramp_s + self.ramp2_s {
+            (&self.knee, self.accel2_mps2, t - self.ramp_s)
         } else {
-            let p = Piece::new(t - self.ramp_s, self.turn_rate_radps, 0.0);
-            propagate(&self.knee, &p, self.sense * (t - self.ramp_s))
+            (&self.knee2, 0.0, t - self.ramp_s - self.ramp2_s)
         }
     }
 
@@ -149,12 +182,19 @@ impl Spiral {
                 self.accel_mps2,
                 self.sense * t,
             )
-        } else {
+        } else if t <= self.ramp_s + self.ramp2_s {
             (
                 &self.knee,
                 self.knee_sc,
-                0.0,
+                self.accel2_mps2,
                 self.sense * (t - self.ramp_s),
+            )
+        } else {
+            (
+                &self.knee2,
+                self.knee2_sc,
+                0.0,
+                self.sense * (t - self.ramp_s - self.ramp2_s),
             )
         };
         // 1 / w and a / w^2 precomputed: no division here.
@@ -166,14 +206,20 @@ impl Spiral {
         (x, y, v)
     }
 
-    /// The spiral of `t` seconds as pieces in flight order.
-    pub fn pieces(&self, t: f64) -> [Piece; 2] {
-        let ramp = Piece::new(t.min(self.ramp_s), self.turn_rate_radps, self.accel_mps2);
-        let circle = Piece::new((t - self.ramp_s).max(0.0), self.turn_rate_radps, 0.0);
+    /// The spiral of `t` seconds as pieces in flight order (zero-long pieces included).
+    pub fn pieces(&self, t: f64) -> [Piece; 3] {
+        let w = self.turn_rate_radps;
+        let ramp = Piece::new(t.min(self.ramp_s), w, self.accel_mps2);
+        let second = Piece::new(
+            (t - self.ramp_s).clamp(0.0, self.ramp2_s),
+            w,
+            self.accel2_mps2,
+        );
+        let circle = Piece::new((t - self.ramp_s - self.ramp2_s).max(0.0), w, 0.0);
         if self.sense > 0.0 {
-            [ramp, circle]
+            [ramp, second, circle]
         } else {
-            [circle, ramp]
+            [circle, second, ramp]
         }
     }
 }
@@ -207,8 +253,8 @@ mod tests {
     fn final_spiral_flown_forward_ends_at_its_anchor() {
         let e = env();
         let qf = [5.0, 5.0, 0.3, 0.02];
-        for ramp in [Ramp::Fast, Ramp::Slow] {
-            for t in [2.0, 30.0] {
+        for ramp in [Ramp::Fast, Ramp::Slow, Ramp::Dip] {
+            for t in [2.0, 30.0, 60.0, 120.0] {
                 let s = Spiral::terminal(&e, &qf, e.turn_right_radps, ramp);
                 let mut p = Path2::new(s.free_end(t));
                 for piece in s.pieces(t) {
@@ -227,14 +273,16 @@ mod tests {
     fn fast_free_end_matches_the_closed_form() {
         let e = env();
         let qf = [5.0, 5.0, 0.3, 0.02];
-        let s = Spiral::terminal(&e, &qf, e.turn_right_radps, Ramp::Fast);
-        for t in [0.5, 3.0, 40.0] {
-            let q = s.free_end(t);
-            let (sn, cs) = q[2].sin_cos();
-            let (x, y, v) = s.free_end_fast(t, sn, cs);
-            // The same formula with the same inputs, up to the order of operations: 1e-13.
-            assert!((x - q[0]).abs() < 1e-12 && (y - q[1]).abs() < 1e-12);
-            assert!((v - q[3]).abs() < 1e-12);
+        for ramp in [Ramp::Fast, Ramp::Dip] {
+            let s = Spiral::terminal(&e, &qf, e.turn_right_radps, ramp);
+            for t in [0.5, 3.0, 40.0, 100.0] {
+                let q = s.free_end(t);
+                let (sn, cs) = q[2].sin_cos();
+                let (x, y, v) = s.free_end_fast(t, sn, cs);
+                // The same formula with the same inputs, up to the order of operations: 1e-13.
+                assert!((x - q[0]).abs() < 1e-12 && (y - q[1]).abs() < 1e-12);
+                assert!((v - q[3]).abs() < 1e-12);
+            }
         }
     }
 
