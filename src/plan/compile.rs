@@ -190,6 +190,9 @@ pub enum PlanError {
         #[source]
         #[diagnostic_source]
         source: LegFailure,
+        /// A change that makes the leg plan, found by trying it (`plan::suggest::leg`).
+        #[help]
+        help: Option<String>,
     },
     #[error("controller synthesis: {0}")]
     #[diagnostic(
@@ -203,6 +206,17 @@ pub enum PlanError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Isolated(Box<Isolated>),
+    #[error(
+        "no tour can serve `{point}`: flying out and back with its dwell takes {round_trip_s:.1} s in the forecast wind, more than the budget of {budget_s:.1} s (the endurance less the reserve)"
+    )]
+    #[diagnostic(code(plan::unservable_point))]
+    Unservable {
+        point: String,
+        round_trip_s: f64,
+        budget_s: f64,
+        #[help]
+        help: String,
+    },
     #[error("the router kept the leg `{from}` -> `{to}`, which no trajectory connects")]
     #[diagnostic(
         code(plan::blocked_leg),
@@ -213,15 +227,15 @@ pub enum PlanError {
         "the tour {tour:?} takes {flight_time_s:.1} s with its refined trajectories, more than its budget of {endurance_s:.1} s (the endurance less the reserve), after {} routing rounds",
         super::tours::MAX_ROUNDS
     )]
-    #[diagnostic(
-        code(plan::endurance_broken),
-        help("raise the endurance, lower the reserve or shorten the dwells; the refined legs are slower than the fast generator's estimates")
-    )]
+    #[diagnostic(code(plan::endurance_broken))]
     EnduranceBroken {
         tour: Vec<String>,
         flight_time_s: f64,
         /// The tour budget: the endurance less the reserve.
         endurance_s: f64,
+        /// The endurance that takes this tour (the reserve kept).
+        #[help]
+        help: String,
     },
 }
 
@@ -398,13 +412,24 @@ fn waypoint_tour(
 ) -> Result<Tour, PlanError> {
     let order: Vec<usize> = (0..nodes.len()).collect();
     let total = order.len().saturating_sub(1);
-    fly_tour(
-        mission,
+    // The start of the leg being planned, for the help of a failure.
+    let clock = std::cell::Cell::new((0, 0.0));
+    fly_tour_with(
         nodes,
-        wind,
         &order,
         0.0,
-        OnCollocationFailure::Fail,
+        |from, to, start_s| {
+            clock.set((from, start_s));
+            plan_leg(
+                mission,
+                nodes,
+                wind,
+                from,
+                to,
+                start_s,
+                OnCollocationFailure::Fail,
+            )
+        },
         &|done| {
             progress(Progress {
                 stage: Stage::Legs,
@@ -413,13 +438,32 @@ fn waypoint_tour(
             })
         },
     )
+    .map_err(|e| match e {
+        PlanError::Leg {
+            from,
+            to,
+            source,
+            help: None,
+        } => {
+            let (k, start_s) = clock.get();
+            PlanError::Leg {
+                help: suggest::leg(mission, nodes, wind, k, start_s),
+                from,
+                to,
+                source,
+            }
+        }
+        other => other,
+    })
 }
 
 /// What a tour does with a leg collocation cannot solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum OnCollocationFailure {
-    /// The leg's error is the plan's (waypoint missions: the one flight asked for). The fast
-    /// leg is then only the warm start, and may be missing.
+    /// Waypoint missions (the one flight asked for): collocation from the fast leg when there
+    /// is one, its fast trajectory kept when collocation fails; from the straight line when
+    /// the fast generator has none. The leg's error is the plan's only when neither method
+    /// finds a leg (then the fast generator's, the one that says why).
     Fail,
     /// The leg keeps its fast trajectory, labelled `fast` (inspection tours, `plan::tours`);
     /// the fast leg is then required.
@@ -427,28 +471,9 @@ pub(crate) enum OnCollocationFailure {
 }
 
 /// The legs through `order` (node indices), the first starting at mission time `start_s`,
-/// each after the previous one arrived plus its dwell, each planned by the mission's method
-/// with the forecast of its start time.
-/// `leg_done` is told the number of legs planned after each one (progress).
-pub(crate) fn fly_tour(
-    mission: &Mission,
-    nodes: &[PlanNode],
-    wind: &WindField,
-    order: &[usize],
-    start_s: f64,
-    on_failure: OnCollocationFailure,
-    leg_done: &dyn Fn(usize),
-) -> Result<Tour, PlanError> {
-    fly_tour_with(
-        nodes,
-        order,
-        start_s,
-        |from, to, clock_s| plan_leg(mission, nodes, wind, from, to, clock_s, on_failure),
-        leg_done,
-    )
-}
-
-/// [`fly_tour`] with the legs given by `leg(from, to, start_s)` (e.g. solved beforehand).
+/// each after the previous one arrived plus its yaws and dwell, given by `leg(from, to,
+/// start_s)` (planned there, or solved beforehand). `leg_done` is told the number of legs
+/// planned after each one (progress).
 pub(crate) fn fly_tour_with(
     nodes: &[PlanNode],
     order: &[usize],
@@ -516,6 +541,7 @@ pub(crate) fn plan_leg(
         from: nodes[from].name.clone(),
         to: nodes[to].name.clone(),
         source,
+        help: None,
     };
     let node = &nodes[from];
     if hover::stops(mission) {
@@ -588,13 +614,18 @@ fn leg_by_method(
             TrajectoryMethod::Fast,
             fast.map_err(|e| leg_error(LegFailure::Fast(e)))?,
         ),
-        // Warm-started from the fast leg when there is one (collocation falls back to its
-        // own straight-line guess otherwise).
-        (TrajectoryMethod::Optimal, OnCollocationFailure::Fail) => (
-            TrajectoryMethod::Optimal,
-            optimal_leg(problem, mission, fast.as_ref().ok())
-                .map_err(|e| leg_error(LegFailure::Optimal(Box::new(e))))?,
-        ),
+        // Warm-started from the fast leg when there is one, kept when collocation fails;
+        // collocation from its own straight-line guess otherwise.
+        (TrajectoryMethod::Optimal, OnCollocationFailure::Fail) => match fast {
+            Ok(fast) => match optimal_leg(problem, mission, Some(&fast)) {
+                Ok(t) => (TrajectoryMethod::Optimal, t),
+                Err(_) => (TrajectoryMethod::Fast, fast),
+            },
+            Err(e) => (
+                TrajectoryMethod::Optimal,
+                optimal_leg(problem, mission, None).map_err(|_| leg_error(LegFailure::Fast(e)))?,
+            ),
+        },
         (TrajectoryMethod::Optimal, OnCollocationFailure::KeepFast) => {
             let fast = fast.map_err(|e| leg_error(LegFailure::Fast(e)))?;
             match optimal_leg(problem, mission, Some(&fast)) {

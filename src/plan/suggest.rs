@@ -12,13 +12,17 @@
 //! A vehicle that stops at its points (`hover::stops`) looks along the heading but does not
 //! fly it: only the move is tried. Candidates that the fail-fast test proves trapped (`reach`)
 //! are skipped without planning a leg.
+//!
+//! A waypoint mission's leg that no method plans is helped the same way ([`leg`]): the other
+//! method when it plans the leg, else a change of the target or start waypoint.
 
+use super::compile::{PlanNode, MAX_REFINEMENTS};
 use super::geometric::reach::End;
 use super::geometric::route::trapped_end;
 use super::geometric::Options;
-use super::matrix;
+use super::{collocation, geometric, matrix};
 use super::{hover, LegProblem};
-use crate::ir::{Configuration, Mission, Node};
+use crate::ir::{Configuration, Mission, Node, TrajectoryMethod};
 use crate::wind::WindField;
 use nalgebra::{Vector2, Vector3};
 use rayon::prelude::*;
@@ -154,6 +158,19 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
         };
         ways(true) && ways(false)
     };
+    first_working(mission, node, works)
+}
+
+/// The first candidate change of `node` (module doc: the headings, nearest first, at its
+/// speed then at `V_min`, unless the vehicle stops there; then the moves out from its nearest
+/// obstacle) that `works` accepts, the planned ones counted in its second argument (reset for
+/// the moves).
+fn first_working(
+    mission: &Mission,
+    node: &Node,
+    works: impl Fn(&Node, &mut usize) -> bool,
+) -> Option<Fix> {
+    let limits = &mission.limits;
     let fixed = |change: Change| {
         let fix = Fix {
             point: node.name.clone(),
@@ -167,6 +184,9 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
     if !hover::stops(mission) {
         let speeds = [node.config.speed_mps, limits.speed_mps.min];
         for (k, speed_mps) in speeds.iter().enumerate() {
+            if k == 1 && (*speed_mps - node.config.speed_mps).abs() < 1e-9 {
+                continue;
+            }
             for step in 1..=12 {
                 for sign in [1.0, -1.0] {
                     if step == 12 && sign < 0.0 {
@@ -174,9 +194,6 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
                     }
                     let heading_rad =
                         node.config.heading_rad + sign * (15.0 * step as f64).to_radians();
-                    if k == 1 && (*speed_mps - node.config.speed_mps).abs() < 1e-9 {
-                        continue;
-                    }
                     let (fix, candidate) = fixed(Change::Heading {
                         heading_rad,
                         speed_mps: *speed_mps,
@@ -224,6 +241,66 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
         }
     }
     None
+}
+
+/// The help of a waypoint mission's leg `nodes[k]` -> `nodes[k + 1]` (starting at mission time
+/// `start_s`) that no method plans: the other method when it plans the leg (`trajectory
+/// optimal`, whose collocation handles obstacles by constraints), else a change of the target
+/// waypoint, then of the start one, with which the leg and its neighbours in the order have a
+/// fast trajectory; `None` when nothing is found.
+pub fn leg(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    wind: &WindField,
+    k: usize,
+    start_s: f64,
+) -> Option<String> {
+    let config = |i: usize| nodes[i].config;
+    let problem = |a: Configuration, b: Configuration| LegProblem {
+        from: a,
+        to: b,
+        limits: &mission.limits,
+        wind,
+        start_s,
+        obstacles: &mission.obstacles,
+    };
+    if mission.planner.trajectory == TrajectoryMethod::Fast {
+        let options = collocation::Options::for_mission(mission);
+        let p = problem(config(k), config(k + 1));
+        if collocation::solve_refined(&p, &options, None, MAX_REFINEMENTS).is_ok() {
+            return Some(
+                "plan the mission with `planner { trajectory optimal }`: direct collocation \
+                 finds a trajectory for this leg"
+                    .to_string(),
+            );
+        }
+    }
+    let flies = |a: Configuration, b: Configuration| geometric::leg_time(&problem(a, b)).is_ok();
+    let as_node = |i: usize| Node {
+        name: nodes[i].name.clone(),
+        config: nodes[i].config,
+        dwell_s: nodes[i].dwell_s,
+        span: Default::default(),
+        spans: Default::default(),
+    };
+    // The target waypoint changed: this leg and the next one fly.
+    let target = first_working(mission, &as_node(k + 1), |c, planned| {
+        *planned += 1;
+        *planned <= PLANNED
+            && flies(config(k), c.config)
+            && (k + 2 >= nodes.len() || flies(c.config, config(k + 2)))
+    });
+    // Else the start one (not the base): the leg before it and this one fly.
+    let fix = target.or_else(|| {
+        (k > 0).then_some(())?;
+        first_working(mission, &as_node(k), |c, planned| {
+            *planned += 1;
+            *planned <= PLANNED && flies(config(k - 1), c.config) && flies(c.config, config(k + 1))
+        })
+    })?;
+    Some(format!(
+        "{fix}: with it, this leg and the ones next to it fly"
+    ))
 }
 
 /// The nearest nodes to `nodes[i]` and the base.

@@ -123,13 +123,13 @@ pub fn inspection_tours(
                     }
                 }
                 if round == MAX_ROUNDS {
-                    return Err(error);
+                    return Err(*error);
                 }
                 travel[from][to] = None;
                 if let PlanError::Leg {
                     source: LegFailure::Fast(reason),
                     ..
-                } = &error
+                } = &*error
                 {
                     blocked.push((from, to, reason.clone()));
                 }
@@ -146,10 +146,16 @@ pub fn inspection_tours(
             return Ok((tours, times));
         };
         if round == MAX_ROUNDS {
+            let minutes = ((over.flight_time_s + mission.vehicle.reserve_s) / 60.0).ceil();
             return Err(PlanError::EnduranceBroken {
                 tour: over.nodes.iter().map(|&i| nodes[i].name.clone()).collect(),
                 flight_time_s: over.flight_time_s,
                 endurance_s: endurance,
+                help: format!(
+                    "raise the vehicle's `endurance` to at least `{minutes} min` (this tour, \
+                     the reserve kept), or shorten the dwells: the refined legs are slower than \
+                     the fast generator's estimates"
+                ),
             });
         }
         // The refined legs' times (in their own wind) replace the matrix's estimates.
@@ -334,7 +340,8 @@ fn route_points(
     };
     let seed = mission.planner.seed;
     let (first, second) = rayon::join(|| search(seed), || search(seed ^ SECOND_SEED));
-    let (first, second) = (first?, second?);
+    let named = |e| unservable(mission, nodes, travel, e);
+    let (first, second) = (first.map_err(named)?, second.map_err(named)?);
     let solution = if second.cost < first.cost {
         second
     } else {
@@ -360,7 +367,48 @@ struct Failed {
     from: usize,
     to: usize,
     start_s: f64,
-    error: PlanError,
+    error: Box<PlanError>,
+}
+
+/// A point the router finds no tour for, by name, with the endurance that serves it alone.
+fn unservable(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    travel: &[Vec<Option<f64>>],
+    e: route::RouteError,
+) -> PlanError {
+    let (route::RouteError::UnservablePoint { id, limit, .. }
+    | route::RouteError::EnduranceTooSmall { id, limit, .. }) = e
+    else {
+        return PlanError::Route(e);
+    };
+    // The instance's labels are 1-based: node `id - 1`.
+    let i = id - 1;
+    let (Some(point), Some(out), Some(back)) = (
+        nodes.get(i),
+        travel[0].get(i).copied().flatten(),
+        travel.get(i).and_then(|r| r[0]),
+    ) else {
+        return PlanError::Route(e);
+    };
+    let round_trip_s = out + point.dwell_s + back;
+    let reserve_s = mission.vehicle.reserve_s;
+    let minutes = ((round_trip_s + reserve_s) / 60.0).ceil();
+    PlanError::Unservable {
+        point: point.name.clone(),
+        round_trip_s,
+        budget_s: limit,
+        help: format!(
+            "raise the vehicle's `endurance` to at least `{minutes} min`{}: then a tour serves \
+             `{}` alone; or move the base closer, or shorten the dwell",
+            if reserve_s > 0.0 {
+                " (the reserve kept)"
+            } else {
+                ""
+            },
+            point.name
+        ),
+    }
 }
 
 /// Legs already planned, by (from, to), for a forecast that does not change in time.
@@ -486,7 +534,7 @@ fn fly_tours(
                     from,
                     to,
                     start_s,
-                    error,
+                    error: Box::new(error),
                 });
             }
         };

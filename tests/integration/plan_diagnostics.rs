@@ -57,12 +57,129 @@ fn isolated_point() {
     insta::assert_snapshot!("plan__isolated_point", render(&source, e));
 }
 
+/// The viaduct's P1-west as a waypoint flown by a point mass, then the deck's middle: facing
+/// the pier 1 m outside its clearance with the wind toward it, no trajectory leaves it.
+const TRAPPED_WAYPOINT: &str = r#"
+mission "trapped waypoint" {
+  vehicle "kinematic" point_mass {
+  }
+  limits {
+    speed      0.2 m/s .. 4 m/s
+    path_angle -20 deg .. 20 deg
+    climb_rate -15 deg/s .. 15 deg/s
+    turn_rate  -30 deg/s .. 30 deg/s
+    accel      -1.25 m/s^2 .. 1.25 m/s^2
+  }
+  wind {
+    steady (0.3, 0, 0) m/s from 0 s
+  }
+  obstacles {
+    clearance 2 m
+    cylinder "pier P1" center (100, 0) m radius 3 m height 0 m .. 18 m
+  }
+  base "home" at (0, -40, 0) m heading 90 deg speed 0.5 m/s
+  waypoint "P1-west" at (94, 0, 9) m heading 0 deg speed 0.5 m/s
+  waypoint "beyond" at (150, 10, 12) m heading 0 deg speed 2 m/s
+  planner {
+    trajectory fast
+  }
+}
+"#;
+
+#[test]
+fn a_waypoint_leg_that_no_method_plans_names_a_change_that_plans() {
+    let mut mission = missionc::check_source(TRAPPED_WAYPOINT)
+        .mission
+        .expect("checks");
+    let e = missionc::plan::compile(&mission).expect_err("P1-west cannot be left");
+    let PlanError::Leg { from, help, .. } = &e else {
+        panic!("expected a leg failure, got {e:?}");
+    };
+    assert_eq!(from, "P1-west");
+    let help = help.as_deref().expect("a help");
+    insta::assert_snapshot!("plan__leg_with_fix", render(TRAPPED_WAYPOINT, e.clone()));
+    // The help's change, applied to the text as written there, makes the mission plan.
+    let fixed = if help.starts_with("plan the mission with `planner { trajectory optimal }`") {
+        TRAPPED_WAYPOINT.replace("trajectory fast", "trajectory optimal")
+    } else {
+        let (point, written) = help
+            .strip_prefix("write `")
+            .and_then(|h| h.split_once("` with `"))
+            .and_then(|(p, rest)| rest.split_once('`').map(|(w, _)| (p, w)))
+            .unwrap_or_else(|| panic!("{help}"));
+        let line = TRAPPED_WAYPOINT
+            .lines()
+            .find(|l| l.contains(&format!("waypoint \"{point}\"")))
+            .unwrap_or_else(|| panic!("{point}"));
+        let (head, _) = line.split_once(" heading ").unwrap_or((line, ""));
+        TRAPPED_WAYPOINT.replace(line, &format!("{head} {written}"))
+    };
+    mission = missionc::check_source(&fixed)
+        .mission
+        .expect("the fix checks");
+    missionc::plan::compile(&mission)
+        .unwrap_or_else(|e| panic!("the fix does not plan: {e}\n{fixed}"));
+}
+
+/// A point 250 m up a 3 m/s wind for a vehicle of 4 m/s: the checker's bound (out and back at
+/// the speed plus the wind) passes, the legs in the wind take longer than the endurance.
+const UPWIND: &str = r#"
+mission "upwind" {
+  vehicle "q" quadrotor {
+    mass 1.6 kg
+    inertia (0.02, 0.02, 0.04) kg*m^2
+    arm 0.25 m
+    thrust 0 N .. 30 N
+    endurance 3 min
+  }
+  limits {
+    speed      0.2 m/s .. 4 m/s
+    turn_rate  -30 deg/s .. 30 deg/s
+    accel      -1.25 m/s^2 .. 1.25 m/s^2
+  }
+  wind {
+    steady (-3, 0, 0) m/s from 0 s
+  }
+  base "home" at (0, 0, 10) m heading 0 deg speed 0.2 m/s
+  inspect "far" at (250, 0, 10) m heading 0 deg speed 1 m/s dwell 10 s
+  planner {
+    trajectory fast
+  }
+}
+"#;
+
+#[test]
+fn an_unservable_point_is_named_with_the_endurance_that_serves_it() {
+    let e = missionc::check_source(UPWIND)
+        .mission
+        .map(|m| missionc::plan::compile(&m))
+        .expect("checks")
+        .expect_err("the wind makes it unservable");
+    let PlanError::Unservable { point, help, .. } = &e else {
+        panic!("expected an unservable point, got {e:?}");
+    };
+    assert_eq!(point, "far");
+    insta::assert_snapshot!("plan__unservable_point", render(UPWIND, e.clone()));
+    // The endurance the help asks for, written in the mission, makes it plan.
+    let minutes = help
+        .split_once("at least `")
+        .and_then(|(_, rest)| rest.split_once('`'))
+        .map(|(m, _)| m.to_string())
+        .unwrap_or_else(|| panic!("{help}"));
+    let fixed = UPWIND.replace("endurance 3 min", &format!("endurance {minutes}"));
+    let mission = missionc::check_source(&fixed)
+        .mission
+        .expect("the fix checks");
+    missionc::plan::compile(&mission).unwrap_or_else(|e| panic!("the fix does not plan: {e}"));
+}
+
 #[test]
 fn plan_errors() {
     let leg = |source| PlanError::Leg {
         from: "home".into(),
         to: "P1".into(),
         source,
+        help: None,
     };
     let cases: Vec<(&str, PlanError)> = vec![
         (
@@ -88,6 +205,7 @@ fn plan_errors() {
                 tour: vec!["home".into(), "P1".into(), "home".into()],
                 flight_time_s: 731.5,
                 endurance_s: 690.0,
+                help: "raise the vehicle's `endurance` to at least `13 min` (this tour, the reserve kept), or shorten the dwells: the refined legs are slower than the fast generator's estimates".into(),
             },
         ),
     ];
@@ -132,6 +250,19 @@ fn geometric_errors() {
             "plan__geometric__path_blocked",
             GeometricError::PathBlocked {
                 obstacle: "deck".into(),
+            },
+        ),
+        (
+            "plan__geometric__trapped",
+            GeometricError::Trapped {
+                obstacle: "pier P1".into(),
+                end: missionc::plan::geometric::reach::End::Departure,
+            },
+        ),
+        (
+            "plan__geometric__no_free_path",
+            GeometricError::NoFreePath {
+                obstacle: "wall".into(),
             },
         ),
     ];

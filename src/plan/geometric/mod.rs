@@ -95,7 +95,10 @@ pub enum GeometricError {
     Trapped { obstacle: String, end: reach::End },
     /// No path at all keeps the clearance between the ends (`free_space`).
     #[error("no path keeps the clearance between the ends: obstacle `{obstacle}` closes it")]
-    #[diagnostic(code(plan::geometric::no_free_path))]
+    #[diagnostic(
+        code(plan::geometric::no_free_path),
+        help("every path between the ends passes closer than the clearance to an obstacle: move the point out of the enclosure, or lower the clearance")
+    )]
     NoFreePath { obstacle: String },
 }
 
