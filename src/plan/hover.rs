@@ -463,4 +463,51 @@ mod tests {
         assert_eq!(d, Departure::as_written(&problem.from));
         assert_eq!(Some(t), geometric::leg_time(&problem).ok());
     }
+
+    #[test]
+    fn a_stopped_vehicle_has_no_ground_speed_in_a_wind_it_can_fly_in() {
+        let m = viaduct();
+        for w in [
+            nalgebra::Vector3::new(1.5, 0.0, 0.0),
+            nalgebra::Vector3::new(-0.8, 2.1, 0.0),
+        ] {
+            let c = hover_config(&m.limits, &w, nalgebra::Vector3::zeros(), 1.0);
+            let air =
+                nalgebra::Vector3::new(c.heading_rad.cos(), c.heading_rad.sin(), 0.0) * c.speed_mps;
+            // Into the wind at its speed: one rounding of atan2, cos and sin.
+            assert!((air + w).norm() < 1e-12, "{:?}", air + w);
+            assert!(m.limits.speed_mps.contains(c.speed_mps));
+        }
+        // Below V_min = 0.2 m/s: the slowest speed, the free heading.
+        let c = hover_config(
+            &m.limits,
+            &nalgebra::Vector3::new(0.1, 0.0, 0.0),
+            nalgebra::Vector3::zeros(),
+            1.0,
+        );
+        assert!((c.speed_mps - 0.2).abs() < 1e-15 && (c.heading_rad - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_stop_leg_yaws_from_the_point_to_the_wind_and_back_to_the_next_point() {
+        let m = viaduct();
+        // The forecast blows east at 1.5 m/s from 10 s: stopped, the vehicle faces west.
+        let wind = WindField::new(&m.wind);
+        let Task::Inspect(points) = &m.task else {
+            panic!("an inspection");
+        };
+        let (a, b) = (&points[0].config, &points[1].config);
+        let (p, s) = stop_problem(&m, &wind, a, b, false, 20.0, (0.0, 0.0));
+        let west = std::f64::consts::PI;
+        assert!((p.from.heading_rad - west).abs() < 1e-12);
+        assert!((p.to.heading_rad - west).abs() < 1e-12);
+        let rate = yaw_rate_radps(&m);
+        let yaw = |from: f64, to: f64| wrap_angle(to - from).abs() / rate;
+        assert!((s.departure_yaw_s - yaw(a.heading_rad, west)).abs() < 1e-12);
+        assert!((s.arrival_yaw_s - yaw(west, b.heading_rad)).abs() < 1e-12);
+        assert!((p.start_s - 20.0 - s.departure_yaw_s).abs() < 1e-12);
+        // Landing at the base: no yaw after the leg.
+        let (_, s) = stop_problem(&m, &wind, a, &m.base.config, true, 20.0, (0.0, 0.0));
+        assert!(s.arrival_yaw_s.abs() < 1e-15);
+    }
 }

@@ -8,7 +8,7 @@ use crate::plan::trajectory::{verify, Tolerance};
 use crate::testing::Rng;
 use crate::wind::WindField;
 use nalgebra::{Vector2, Vector3};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Thesis Table 3.5 (Example 3.1) and the peer's S3 (random pairs): V in [0.01, 1] m/s,
 /// V-dot in [-0.12, 0.12] m/s^2, chi-dot bound given.
@@ -654,4 +654,78 @@ fn the_fail_fast_test_blocks_only_what_the_exhaustive_search_blocks() {
     // the model's per second, so a face a dive could leave is not; nor is the viaduct's
     // P1-west: the exhaustive search decides them).
     assert!(checked >= if all { 3 } else { 1 }, "{checked}");
+}
+
+/// A bridge deck 12 m wide at 20-23 m on one pier, 2 m of clearance, in 1.5 m/s of wind
+/// along it, with the limits of the bridge example.
+fn deck() -> (Limits, Obstacles, WindField) {
+    let m = bridge();
+    let obstacles = Obstacles {
+        clearance_m: 2.0,
+        items: vec![
+            Obstacle {
+                name: "deck".into(),
+                shape: Shape::Box(crate::ir::Aabb {
+                    min_m: Vector3::new(0.0, -6.0, 20.0),
+                    max_m: Vector3::new(240.0, 6.0, 23.0),
+                }),
+                span: Default::default(),
+            },
+            Obstacle {
+                name: "pier".into(),
+                shape: Shape::Cylinder {
+                    center_m: Vector2::new(120.0, 0.0),
+                    radius_m: 2.5,
+                    z_min_m: 0.0,
+                    z_max_m: 20.0,
+                },
+                span: Default::default(),
+            },
+        ],
+    };
+    (
+        m.limits,
+        obstacles,
+        WindField::constant(Vector3::new(1.5, 0.0, 0.0)),
+    )
+}
+
+#[test]
+fn a_leg_from_beside_the_deck_to_under_it_goes_under_the_edge() {
+    // Issue 18's case: 3 m beside the deck's south edge, facing it, to 4 m under the deck on the
+    // far side of the pier, either way, in the wind along the deck. The direct leg crosses the
+    // deck: the corridor bends under its grown edge.
+    let (limits, obstacles, wind) = deck();
+    let beside = config(100.0, -11.0, 21.5, 0.0, FRAC_PI_2, 0.5);
+    let under = config(140.0, 1.0, 16.0, 0.0, 0.0, 0.5);
+    for (a, b) in [(beside, under), (under, beside)] {
+        let p = problem(a, b, &limits, &wind, &obstacles);
+        let t = planned(&p);
+        // Below the deck's grown soffit somewhere on the way, as the corridor goes.
+        let lowest = t
+            .samples
+            .iter()
+            .map(|s| s.position_m.z)
+            .fold(f64::INFINITY, f64::min);
+        assert!(lowest < 18.0, "{lowest}");
+        assert!((leg_time(&p).unwrap() - t.duration_s()).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn a_point_beside_a_deck_edge_in_open_air_is_left_and_reached() {
+    // Issue 18's `isolated_point`: a point 3 m beside a deck edge, open on three sides, facing
+    // along the deck: every leg to and from the points around the deck flies.
+    let (limits, obstacles, wind) = deck();
+    let edge = config(60.0, -11.0, 21.5, 0.0, 0.0, 1.0);
+    let others = [
+        config(0.0, -40.0, 0.0, 0.0, FRAC_PI_2, 0.5),
+        config(90.0, 0.0, 15.0, 0.0, 0.0, 0.5),
+        config(150.0, 12.0, 21.0, 0.0, PI, 0.5),
+        config(120.0, 0.0, 28.0, 0.0, 0.0, 0.5),
+    ];
+    for other in others {
+        planned(&problem(edge, other, &limits, &wind, &obstacles));
+        planned(&problem(other, edge, &limits, &wind, &obstacles));
+    }
 }
