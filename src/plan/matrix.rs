@@ -56,14 +56,7 @@ pub fn travel_times(
             // Row 0 is the base (`mission_nodes`).
             let (from, to) = (nodes[i], nodes[j]);
             let options = Options::default();
-            let problem = LegProblem {
-                from: from.config,
-                to: to.config,
-                limits: &mission.limits,
-                wind,
-                start_s,
-                obstacles: &mission.obstacles,
-            };
+            let problem = as_written(mission, wind, from, to, start_s);
             let ends = || {
                 let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
                 departures[i]
@@ -110,14 +103,7 @@ pub fn entry(
     to: (&Node, bool),
     start_s: f64,
 ) -> Result<f64, GeometricError> {
-    let problem = LegProblem {
-        from: from.0.config,
-        to: to.0.config,
-        limits: &mission.limits,
-        wind,
-        start_s,
-        obstacles: &mission.obstacles,
-    };
+    let problem = as_written(mission, wind, from.0, to.0, start_s);
     let options = Options::default();
     let ends = || {
         let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
@@ -153,16 +139,28 @@ fn entry_with_ends(
         .map(|(_, s, t)| s.departure_yaw_s + t + s.arrival_yaw_s);
     }
     let may_yaw = hover::may_yaw(mission, from_base, from.dwell_s);
-    let problem = LegProblem {
+    let problem = as_written(mission, wind, from, to, start_s);
+    let yaw_rate = hover::yaw_rate_radps(mission);
+    hover::departure_with_ends(&problem, may_yaw, yaw_rate, ends).map(|(d, t)| d.yaw_s + t)
+}
+
+/// The leg between two nodes' configurations as written, in the mission's limits and
+/// obstacles and the forecast from `start_s`.
+fn as_written<'a>(
+    mission: &'a Mission,
+    wind: &'a WindField,
+    from: &Node,
+    to: &Node,
+    start_s: f64,
+) -> LegProblem<'a> {
+    LegProblem {
         from: from.config,
         to: to.config,
         limits: &mission.limits,
         wind,
         start_s,
         obstacles: &mission.obstacles,
-    };
-    let yaw_rate = hover::yaw_rate_radps(mission);
-    hover::departure_with_ends(&problem, may_yaw, yaw_rate, ends).map(|(d, t)| d.yaw_s + t)
+    }
 }
 
 /// The base followed by the mission's inspection points (or waypoints), the order of the

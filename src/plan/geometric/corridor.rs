@@ -89,34 +89,35 @@ pub(crate) fn follow(
         to: b,
         ..*problem
     };
-    let join = |a: Vec<Leg>, b: Vec<Leg>| a.into_iter().chain(b).collect::<Vec<Leg>>();
-    let outs = escapes(problem, &scale, &from, false);
-    let ins = escapes(problem, &scale, &to, true);
-    for e in &outs {
-        let Some(out) = families::clear_leg(problem, &from, e, options, f64::INFINITY, effort)
-        else {
-            continue;
-        };
+    let join = |parts: [&[Leg]; 3]| parts.concat();
+    // The escapes and approaches with the clear legs that join them to their ends.
+    let outs: Vec<(Configuration, Leg)> = escapes(problem, &scale, &from, false)
+        .into_iter()
+        .filter_map(|e| {
+            families::clear_leg(problem, &from, &e, options, f64::INFINITY, effort).map(|l| (e, l))
+        })
+        .collect();
+    let ins: Vec<(Configuration, Leg)> = escapes(problem, &scale, &to, true)
+        .into_iter()
+        .filter_map(|a| {
+            families::clear_leg(problem, &a, &to, options, f64::INFINITY, effort).map(|l| (a, l))
+        })
+        .collect();
+    for (e, out) in &outs {
         if let Some(rest) = direct_noting(&sub(*e, to), options, &mut found_path, effort) {
-            return Ok(join(vec![out], rest));
-        }
-        for a in &ins {
-            let Some(into) = families::clear_leg(problem, a, &to, options, f64::INFINITY, effort)
-            else {
-                continue;
-            };
-            if let Some(mid) = direct_noting(&sub(*e, *a), options, &mut found_path, effort) {
-                return Ok(join(join(vec![out], mid), vec![into]));
-            }
+            return Ok(join([&[*out], &rest, &[]]));
         }
     }
-    for a in &ins {
-        let Some(into) = families::clear_leg(problem, a, &to, options, f64::INFINITY, effort)
-        else {
-            continue;
-        };
+    for (a, into) in &ins {
         if let Some(first) = direct_noting(&sub(from, *a), options, &mut found_path, effort) {
-            return Ok(join(first, vec![into]));
+            return Ok(join([&[], &first, &[*into]]));
+        }
+    }
+    for (e, out) in &outs {
+        for (a, into) in &ins {
+            if let Some(mid) = direct_noting(&sub(*e, *a), options, &mut found_path, effort) {
+                return Ok(join([&[*out], &mid, &[*into]]));
+            }
         }
     }
     let exists = found_path
