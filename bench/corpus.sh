@@ -4,7 +4,7 @@
 # and prints: how many checked clean and planned (every leg verified by
 # `plan::trajectory::verify`), the refusals whose suggested fix plans, the failures by
 # diagnostic code (with their seeds), the outcome by structure and vehicle, and the plan times
-# (median, p95, max). Missions that failed are written to OUT (default: a temporary folder,
+# (median, p95, max; of all, then of the planned ones) with the five slowest seeds. Missions that failed are written to OUT (default: a temporary folder,
 # printed) for `missionc plan` to reproduce. Change the seed often: never tune on one.
 # Usage: bench/corpus.sh [COUNT] [SEED] [OUT]
 set -euo pipefail

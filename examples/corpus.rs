@@ -1,6 +1,7 @@
 //! Plans generated missions (`missionc::corpus`) and prints what happened: how many checked
-//! clean and planned, the failures by diagnostic code, the plan times (median, p95, max), and
-//! every leg checked by `plan::trajectory::verify`. `bench/corpus.sh` runs it on 500 missions.
+//! clean and planned, the failures by diagnostic code, the plan times (median, p95, max; of
+//! all and of the planned ones; the five slowest), and every leg checked by
+//! `plan::trajectory::verify`. `bench/corpus.sh` runs it on 500 missions.
 //!
 //! ```text
 //! cargo run --release --example corpus -- [--count N] [--seed S] [--write DIR [--all]] [--quiet]
@@ -180,8 +181,11 @@ fn main() -> ExitCode {
     let mut failures: BTreeMap<String, Vec<u64>> = BTreeMap::new();
     let mut by_kind: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
     let mut fixed: BTreeMap<String, Vec<u64>> = BTreeMap::new();
-    let mut times = Vec::new();
-    let (mut clean, mut planned) = (0usize, 0usize);
+    // (plan seconds, seed, kind) of every mission that reached `plan`.
+    let mut times: Vec<(f64, u64, String)> = Vec::new();
+    // Plan seconds of the missions that planned.
+    let mut planned_s: Vec<f64> = Vec::new();
+    let (mut clean, mut planned, mut proven) = (0usize, 0usize, 0usize);
     for seed in a.seed..a.seed + a.count {
         let g = generate(seed);
         let kind = format!("{} / {}", g.structure.name(), g.vehicle.name());
@@ -212,7 +216,8 @@ fn main() -> ExitCode {
             }
             Outcome::Planned { seconds } => {
                 planned += 1;
-                times.push(seconds);
+                planned_s.push(seconds);
+                times.push((seconds, seed, kind.clone()));
                 by_kind.entry(kind).or_default().0 += 1;
             }
             Outcome::Failed {
@@ -222,7 +227,7 @@ fn main() -> ExitCode {
             } => {
                 failed(&format!("{code}: {message} ({seconds:.2} s)"));
                 failures.entry(code).or_default().push(seed);
-                times.push(seconds);
+                times.push((seconds, seed, kind.clone()));
                 by_kind.entry(kind).or_default().1 += 1;
             }
             Outcome::Fixed {
@@ -233,20 +238,26 @@ fn main() -> ExitCode {
                 if !a.quiet {
                     println!("seed {seed} ({kind}): refused, and its fix plans: {code}: {message}");
                 }
+                // The reason: proven by the fail-fast test (`plan::geometric::trapped`), or
+                // found by the bounded search of every layer.
+                if message.contains("every trajectory") {
+                    proven += 1;
+                }
                 fixed.entry(code).or_default().push(seed);
-                times.push(seconds);
+                times.push((seconds, seed, kind.clone()));
                 by_kind.entry(kind).or_default().2 += 1;
             }
             Outcome::Invalid { message, seconds } => {
                 failed(&format!("verify: {message}"));
                 failures.entry("verify".into()).or_default().push(seed);
-                times.push(seconds);
+                times.push((seconds, seed, kind.clone()));
                 by_kind.entry(kind).or_default().1 += 1;
             }
         }
         clean += 1;
     }
-    times.sort_by(f64::total_cmp);
+    times.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let seconds: Vec<f64> = times.iter().map(|t| t.0).collect();
     println!();
     println!("seeds {}..{}", a.seed, a.seed + a.count - 1);
     println!("| | missions |");
@@ -268,6 +279,10 @@ fn main() -> ExitCode {
             list.join(", ")
         );
     }
+    if !fixed.is_empty() {
+        let all: usize = fixed.values().map(Vec::len).sum();
+        println!("| of which the first point's reason is proven (`trapped`) | {proven} of {all} |");
+    }
     for (code, seeds) in &failures {
         let list: Vec<String> = seeds.iter().take(12).map(u64::to_string).collect();
         println!(
@@ -285,11 +300,26 @@ fn main() -> ExitCode {
     println!();
     println!(
         "plan time (s): median {:.3}, p95 {:.3}, max {:.3} over {} plans",
-        percentile(&times, 0.5),
-        percentile(&times, 0.95),
-        times.last().copied().unwrap_or(f64::NAN),
-        times.len()
+        percentile(&seconds, 0.5),
+        percentile(&seconds, 0.95),
+        seconds.last().copied().unwrap_or(f64::NAN),
+        seconds.len()
     );
+    planned_s.sort_by(f64::total_cmp);
+    println!(
+        "of which planned: median {:.3}, p95 {:.3}, max {:.3} over {} plans",
+        percentile(&planned_s, 0.5),
+        percentile(&planned_s, 0.95),
+        planned_s.last().copied().unwrap_or(f64::NAN),
+        planned_s.len()
+    );
+    let slowest: Vec<String> = times
+        .iter()
+        .rev()
+        .take(5)
+        .map(|(s, seed, kind)| format!("{seed} ({kind}) {s:.2} s"))
+        .collect();
+    println!("slowest: {}", slowest.join(", "));
     if failures.is_empty() {
         ExitCode::SUCCESS
     } else {

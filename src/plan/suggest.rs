@@ -6,7 +6,8 @@
 //! fixed by the smallest change that gives it a way out and a way in, to and from its nearest
 //! nodes, by the travel-time matrix's own legs (`matrix::entry`):
 //! 1. another heading (a vehicle that cannot stop flies through the point in that direction),
-//!    every 15 degrees, nearest first, at the point's speed, then at the slowest speed;
+//!    every 15 degrees, nearest first, at the point's speed, then (when the steady forecast is
+//!    stronger than that) at the wind's speed plus 1 m/s, then at the slowest speed;
 //! 2. failing that, the point moved straight out from its nearest obstacle by 1, 2, 4 or 8 m.
 //!
 //! A vehicle that stops at its points (`hover::stops`) looks along the heading but does not
@@ -158,7 +159,7 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
         };
         ways(true) && ways(false)
     };
-    first_working(mission, node, works)
+    first_working(mission, node, wind, works)
 }
 
 /// The first candidate change of `node` (module doc: the headings, nearest first, at its
@@ -168,9 +169,25 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
 fn first_working(
     mission: &Mission,
     node: &Node,
+    wind: &WindField,
     works: impl Fn(&Node, &mut usize) -> bool,
 ) -> Option<Fix> {
     let limits = &mission.limits;
+    // A speed that makes way against the strongest steady forecast (the wind the generator
+    // plans in): slower, every heading drifts downwind, e.g. toward the pier a point faces
+    // under a deck in a tailwind.
+    let strongest = std::iter::once(0.0)
+        .chain(wind.switching_times())
+        .map(|t| {
+            let w = wind.steady_at(t);
+            if mission.limits.vertical.is_some() {
+                w.norm()
+            } else {
+                w.xy().norm()
+            }
+        })
+        .fold(0.0, f64::max);
+    let against = (strongest + 1.0).clamp(limits.speed_mps.min, limits.speed_mps.max);
     let fixed = |change: Change| {
         let fix = Fix {
             point: node.name.clone(),
@@ -182,9 +199,15 @@ fn first_working(
     };
     let mut planned = 0;
     if !hover::stops(mission) {
-        let speeds = [node.config.speed_mps, limits.speed_mps.min];
+        // The point's speed, then (when the wind is stronger than it) one that makes way
+        // against the wind, then `V_min`; each once.
+        let mut speeds = vec![node.config.speed_mps];
+        if against > node.config.speed_mps + 0.1 && strongest >= node.config.speed_mps {
+            speeds.push(against);
+        }
+        speeds.push(limits.speed_mps.min);
         for (k, speed_mps) in speeds.iter().enumerate() {
-            if k == 1 && (*speed_mps - node.config.speed_mps).abs() < 1e-9 {
+            if speeds[..k].iter().any(|s| (s - speed_mps).abs() < 1e-9) {
                 continue;
             }
             for step in 1..=12 {
@@ -284,7 +307,7 @@ pub fn leg(
         spans: Default::default(),
     };
     // The target waypoint changed: this leg and the next one fly.
-    let target = first_working(mission, &as_node(k + 1), |c, planned| {
+    let target = first_working(mission, &as_node(k + 1), wind, |c, planned| {
         *planned += 1;
         *planned <= PLANNED
             && flies(config(k), c.config)
@@ -293,7 +316,7 @@ pub fn leg(
     // Else the start one (not the base): the leg before it and this one fly.
     let fix = target.or_else(|| {
         (k > 0).then_some(())?;
-        first_working(mission, &as_node(k), |c, planned| {
+        first_working(mission, &as_node(k), wind, |c, planned| {
             *planned += 1;
             *planned <= PLANNED && flies(config(k - 1), c.config) && flies(c.config, config(k + 1))
         })

@@ -273,9 +273,14 @@ fn isolated_error(
         .or_else(|| blocked.iter().find(|(a, b, _)| *a == i || *b == i))
         .map(|(_, _, e)| e.clone());
     let ir_nodes = matrix::mission_nodes(mission);
+    // Each point's search in parallel (its own checks run in parallel too, but leave a core
+    // idle while one candidate's slowest leg finishes): every point's fix is needed.
     let fixes: Vec<suggest::Fix> = found
-        .iter()
-        .map_while(|&(k, _)| suggest::isolated(mission, &ir_nodes, k, wind))
+        .par_iter()
+        .map(|&(k, _)| suggest::isolated(mission, &ir_nodes, k, wind))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .map_while(|f| f)
         .collect();
     let all = fixes.len() == found.len();
     let help = if all {

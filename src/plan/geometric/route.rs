@@ -16,10 +16,12 @@ use super::reach::{self, End};
 use super::timeline::{Leg, DEFAULT_STEP_S};
 use super::{clearance, maneuver, tangent, wind, GeometricError, Options};
 
-/// The wind solves a leg's search for a clear leg may spend (`families::Effort`), and half
-/// as many again for the escape maneuvers: on the corpus (`missionc::corpus`, seeds
-/// 2000-2060) the searches that succeed spend at most 600, the median 134.
-const MAX_SOLVES: u32 = 2_000;
+/// The wind solves a leg's search for a clear leg may spend (`families::Effort`), and a
+/// quarter as many again for the escape maneuvers: on the corpus (`missionc::corpus`, seeds
+/// 2000-2060) the searches that succeed spend at most 600, 320 at p99, the median 134. A
+/// hopeless leg spends all of it: the budget sets how long a mission that is refused takes
+/// (`docs/planning.md`, "Obstacles").
+const MAX_SOLVES: u32 = 1_000;
 use crate::ir::Configuration;
 use crate::plan::LegProblem;
 
@@ -121,7 +123,7 @@ pub fn route_with_ends(
     match (found, hit) {
         (Ok(legs), _) => Ok(Route { legs }),
         (Err(Failure::Stuck), Ok(i)) => {
-            match maneuver::escape(problem, options, &Effort::new(MAX_SOLVES / 2)) {
+            match maneuver::escape(problem, options, &Effort::new(MAX_SOLVES / 4)) {
                 Some(legs) => Ok(Route { legs }),
                 None => Err(GeometricError::PathBlocked { obstacle: name(i) }),
             }
