@@ -488,10 +488,13 @@ fn a_stalled_winding_stops_before_the_iteration_budget() {
                 s.failed_windings,
                 s.total_iterations
             );
-            // Without the stall test the failed winding alone runs the whole budget (it does
-            // on this leg); with it, every winding together stays below one budget.
+            // Without the stall test the failed winding alone runs the whole budget from each
+            // of its coarse grid's two starts (the fast leg and the straight line, `search`);
+            // with it, every winding together stays below those two budgets. (About 100: the
+            // windings run in parallel and abandon each other by the time they finish, so the
+            // count varies by a few iterations from run to run.)
             assert!(
-                s.total_iterations < o.max_iterations,
+                s.total_iterations < 2 * o.max_iterations,
                 "{} iterations",
                 s.total_iterations
             );
