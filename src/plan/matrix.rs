@@ -12,7 +12,7 @@
 //! (`plan::hover`): its entry is then the yaw plus the leg from the chosen departure heading.
 
 use super::geometric::reach::End;
-use super::geometric::route::trapped_end;
+use super::geometric::route::{trapped_end, trapped_ends};
 use super::geometric::{self, GeometricError, Options};
 use super::{hover, LegProblem};
 use crate::ir::{Configuration, Mission, Node};
@@ -104,13 +104,7 @@ pub fn entry(
     start_s: f64,
 ) -> Result<f64, GeometricError> {
     let problem = as_written(mission, wind, from.0, to.0, start_s);
-    let options = Options::default();
-    let ends = || {
-        let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
-        test(&from.0.config, End::Departure)
-            .map(|o| (o, End::Departure))
-            .or_else(|| test(&to.0.config, End::Arrival).map(|o| (o, End::Arrival)))
-    };
+    let ends = || trapped_ends(&problem, &from.0.config, &to.0.config, &Options::default());
     entry_with_ends(mission, wind, from, to, start_s, ends)
 }
 

@@ -18,8 +18,7 @@
 //! method when it plans the leg, else a change of the target or start waypoint.
 
 use super::compile::{PlanNode, MAX_REFINEMENTS};
-use super::geometric::reach::End;
-use super::geometric::route::trapped_end;
+use super::geometric::route::trapped_ends;
 use super::geometric::Options;
 use super::{collocation, geometric, matrix};
 use super::{hover, LegProblem};
@@ -127,8 +126,7 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
             start_s,
             obstacles: &mission.obstacles,
         };
-        trapped_end(&p, c, End::Departure, &options).is_some()
-            || trapped_end(&p, c, End::Arrival, &options).is_some()
+        trapped_ends(&p, c, c, &options).is_some()
     };
     let works = |candidate: &Node, planned: &mut usize| {
         let stops = hover::stops(mission);

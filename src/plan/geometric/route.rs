@@ -43,7 +43,7 @@ impl Route {
 
 /// The fail-fast test ([`reach::trapped`]) of both ends of a leg: the obstacle that every
 /// trajectory from `from` or into `to` enters, and which end, if proven.
-fn trapped_ends(
+pub fn trapped_ends(
     problem: &LegProblem,
     from: &Configuration,
     to: &Configuration,
