@@ -166,10 +166,11 @@ impl Instance {
         self.travel(0, i) + self.service[i] + self.travel(i, 0)
     }
 
-    /// The least travel from the depot to every node (`back == false`) or from every node to
-    /// the depot (`back == true`), through any nodes: Dijkstra on the dense matrix (travel
-    /// times are non-negative). Below the direct travel where the matrix breaks the triangle
-    /// inequality (an asymmetric matrix with forbidden arcs priced high, e.g.).
+    /// The least duration from the depot to every node (`back == false`) or from every node to
+    /// the depot (`back == true`), through any nodes, each node passed through served on the
+    /// way (a tour visits every client it passes): Dijkstra on the dense matrix (travel and
+    /// service times are non-negative). Below the direct travel where the matrix breaks the
+    /// triangle inequality (an asymmetric matrix with forbidden arcs priced high, e.g.).
     fn shortest_from_depot(&self, back: bool) -> Vec<f64> {
         let n = self.size;
         let arc = |a: usize, b: usize| {
@@ -190,8 +191,10 @@ impl Instance {
                 break;
             };
             done[u] = true;
+            // Leaving (or, back, reaching) `u` on the way serves it; the depot is not served.
+            let served = if u == 0 { 0.0 } else { self.service[u] };
             for v in 0..n {
-                let via = d[u] + arc(u, v);
+                let via = d[u] + served + arc(u, v);
                 if !done[v] && via < d[v] {
                     d[v] = via;
                 }
@@ -274,19 +277,21 @@ mod tests {
 
     #[test]
     fn a_client_served_through_another_is_servable() {
-        // Client 2's own arcs to and from the depot are forbidden (priced 100), but it is
-        // 1 + 1 + 1 + 1 (+ service 1) away through client 1: servable within 6, not within 4.
+        // Client 2's arc from the depot is forbidden (priced 100), but the tour 0 -> 1 -> 2 ->
+        // 0 serves it in 1 + 1 + 1 + 1 + 1 = 5 (travel, and a service of 1 at each client):
+        // servable within 5. Within 4 it is not: the tour passes client 1 and serves it (the
+        // travel alone, 1 + 1 + 1 + service 1, would fit).
         let m = vec![
             vec![0.0, 1.0, 100.0],
             vec![1.0, 0.0, 1.0],
-            vec![100.0, 1.0, 0.0],
+            vec![1.0, 1.0, 0.0],
         ];
         let instance = |limit| {
             Instance::new(m.clone(), vec![0.0, 1.0, 1.0])
                 .and_then(|i| i.with_max_duration(limit))
                 .unwrap()
         };
-        assert_eq!(instance(6.0).check_servable(), Ok(()));
+        assert_eq!(instance(5.0).check_servable(), Ok(()));
         assert!(matches!(
             instance(4.0).check_servable(),
             Err(RouteError::UnservablePoint { id: 3, .. })
