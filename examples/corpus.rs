@@ -103,14 +103,23 @@ fn run(g: &Generated) -> Outcome {
         Err(e) => {
             let code = miette::Diagnostic::code(&e).map_or("plan".to_string(), |c| c.to_string());
             let message = e.to_string();
-            if let PlanError::Isolated(isolated) = &e {
-                if !isolated.fixes.is_empty() && fixed_plans(&mission, &isolated.fixes) {
-                    return Outcome::Fixed {
-                        code,
-                        message,
-                        seconds,
-                    };
+            let fixed = match &e {
+                PlanError::Isolated(isolated) => {
+                    !isolated.fixes.is_empty() && fixed_plans(&mission, &isolated.fixes)
                 }
+                // More endurance, as the help says.
+                _ => e.suggested_endurance_s().is_some_and(|endurance_s| {
+                    let mut m = mission.clone();
+                    m.vehicle.endurance_s = Some(endurance_s);
+                    missionc::plan::compile(&m).is_ok_and(|plan| verified(&m, &plan).is_ok())
+                }),
+            };
+            if fixed {
+                return Outcome::Fixed {
+                    code,
+                    message,
+                    seconds,
+                };
             }
             return Outcome::Failed {
                 code,

@@ -214,6 +214,22 @@ pub enum PlanError {
         point: String,
         round_trip_s: f64,
         budget_s: f64,
+        /// The endurance (whole minutes, the reserve kept) at which a tour serves the point.
+        endurance_s: f64,
+        #[help]
+        help: String,
+    },
+    #[error(
+        "no set of tours serves every point within the budget of {budget_s:.1} s (the endurance less the reserve), though each fits a tour of its own: points are reached only through the same others (with the endurance of the help, the longest tour, {tour:?}, takes {flight_time_s:.1} s)"
+    )]
+    #[diagnostic(code(plan::endurance_too_short))]
+    EnduranceShort {
+        /// The base, the points, the base: the tour that needs the suggested endurance.
+        tour: Vec<String>,
+        flight_time_s: f64,
+        budget_s: f64,
+        /// The least endurance (whole minutes, the reserve kept) at which the points route.
+        endurance_s: f64,
         #[help]
         help: String,
     },
@@ -233,10 +249,26 @@ pub enum PlanError {
         flight_time_s: f64,
         /// The tour budget: the endurance less the reserve.
         endurance_s: f64,
-        /// The endurance that takes this tour (the reserve kept).
+        /// The endurance (whole minutes, the reserve kept) that takes this tour.
+        suggested_endurance_s: f64,
         #[help]
         help: String,
     },
+}
+
+impl PlanError {
+    /// The endurance (s) this refusal's help suggests, when its fix is more endurance.
+    pub fn suggested_endurance_s(&self) -> Option<f64> {
+        match self {
+            PlanError::Unservable { endurance_s, .. }
+            | PlanError::EnduranceShort { endurance_s, .. } => Some(*endurance_s),
+            PlanError::EnduranceBroken {
+                suggested_endurance_s,
+                ..
+            } => Some(*suggested_endurance_s),
+            _ => None,
+        }
+    }
 }
 
 /// A point no trajectory leaves or reaches (`plan::isolated_point`), with every other such

@@ -28,7 +28,7 @@
 //! chord first. The point's own speed and path angle are then not used. A point mass and an
 //! airship keep the thesis's configuration semantics.
 //!
-use super::geometric::{self, GeometricError};
+use super::geometric::{self, GeometricError, Options};
 use super::LegProblem;
 use crate::control::rclf::wrap_angle;
 use crate::ir::{normalise_heading, Configuration, Limits, Mission, Task, VehicleKind};
@@ -117,24 +117,23 @@ pub fn departure(
     may_yaw: bool,
     yaw_rate_radps: f64,
 ) -> Result<(Departure, f64), GeometricError> {
-    from_own(
-        problem,
-        may_yaw,
-        yaw_rate_radps,
-        geometric::leg_time(problem),
-    )
+    let options = Options::default();
+    let own = geometric::leg_time_with(problem, &options);
+    from_own(problem, may_yaw, yaw_rate_radps, own, &options)
 }
 
 /// [`departure`] given the fail-fast test of the point's own heading's leg
-/// (`geometric::leg_time_with_ends`): the travel-time matrix tests each node once.
+/// (`geometric::leg_time_with_ends`), with the generator's `options`: the travel-time matrix
+/// tests each node once.
 pub fn departure_with_ends(
     problem: &LegProblem,
     may_yaw: bool,
     yaw_rate_radps: f64,
+    options: &Options,
     ends: impl FnOnce() -> Option<(usize, geometric::reach::End)>,
 ) -> Result<(Departure, f64), GeometricError> {
-    let own = geometric::leg_time_with_ends(problem, ends);
-    from_own(problem, may_yaw, yaw_rate_radps, own)
+    let own = geometric::leg_time_with_ends(problem, options, ends);
+    from_own(problem, may_yaw, yaw_rate_radps, own, options)
 }
 
 /// [`departure`] given the leg time with the point's own heading.
@@ -143,10 +142,13 @@ fn from_own(
     may_yaw: bool,
     yaw_rate_radps: f64,
     own: Result<f64, GeometricError>,
+    options: &Options,
 ) -> Result<(Departure, f64), GeometricError> {
     match own {
         Ok(t) => Ok((Departure::as_written(&problem.from), t)),
-        Err(e) if may_yaw && e.another_leg_may_help() => yawed(problem, yaw_rate_radps).ok_or(e),
+        Err(e) if may_yaw && e.another_leg_may_help() => {
+            yawed_with(problem, yaw_rate_radps, options).ok_or(e)
+        }
         Err(e) => Err(e),
     }
 }
@@ -154,6 +156,15 @@ fn from_own(
 /// The fastest yawed departure (the candidates after the point's own heading) and its leg time
 /// (yaw excluded), for a leg the point's own heading cannot fly; `None` when none flies.
 pub fn yawed(problem: &LegProblem, yaw_rate_radps: f64) -> Option<(Departure, f64)> {
+    yawed_with(problem, yaw_rate_radps, &Options::default())
+}
+
+/// [`yawed`] with the generator's `options`.
+fn yawed_with(
+    problem: &LegProblem,
+    yaw_rate_radps: f64,
+    options: &Options,
+) -> Option<(Departure, f64)> {
     // A zero turn-rate limit (allowed: it only has to contain 0) cannot yaw.
     if yaw_rate_radps.is_nan() || yaw_rate_radps <= 0.0 {
         return None;
@@ -166,7 +177,7 @@ pub fn yawed(problem: &LegProblem, yaw_rate_radps: f64) -> Option<(Departure, f6
             start_s: problem.start_s + d.yaw_s,
             ..*problem
         };
-        let Ok(t) = geometric::leg_time(&leg) else {
+        let Ok(t) = geometric::leg_time_with(&leg, options) else {
             continue;
         };
         let better = best.as_ref().is_none_or(|(b, bt)| {

@@ -39,73 +39,93 @@ pub fn travel_times(
     wind: &WindField,
     start_s: f64,
 ) -> TravelTimes {
+    let mut matrices = travel_times_at(mission, nodes, wind, &[start_s]);
+    matrices.swap_remove(0)
+}
+
+/// [`travel_times`] at each mission time of `starts` (one per forecast segment), computed in
+/// one parallel pass over every entry of every matrix: a core left idle at the end of one
+/// matrix (waiting for its slowest entry) starts on the next.
+pub fn travel_times_at(
+    mission: &Mission,
+    nodes: &[&Node],
+    wind: &WindField,
+    starts: &[f64],
+) -> Vec<TravelTimes> {
     let n = nodes.len();
     // The fail-fast test of each node as a departure and as an arrival (the same for its whole
-    // row and column, in the matrix's steady wind), run on first use.
-    let departures: Vec<OnceLock<Option<usize>>> = (0..n).map(|_| OnceLock::new()).collect();
-    let arrivals: Vec<OnceLock<Option<usize>>> = (0..n).map(|_| OnceLock::new()).collect();
+    // row and column, in one matrix's steady wind), run on first use.
+    let tests = || -> Vec<OnceLock<Option<usize>>> { (0..n).map(|_| OnceLock::new()).collect() };
+    let departures: Vec<_> = starts.iter().map(|_| tests()).collect();
+    let arrivals: Vec<_> = starts.iter().map(|_| tests()).collect();
     // One task per entry (rather than per row: a row of obstacle-bound legs costs many times a
     // free one, and a small matrix has few rows per thread); collected in row-major order.
-    let entries: Vec<Result<f64, GeometricError>> = (0..n * n)
+    let entries: Vec<Result<f64, GeometricError>> = (0..starts.len() * n * n)
         .into_par_iter()
         .map(|k| {
-            let (i, j) = (k / n, k % n);
+            let (m, i, j) = (k / (n * n), k % (n * n) / n, k % n);
             if i == j {
                 return Ok(0.0);
             }
             // Row 0 is the base (`mission_nodes`).
-            let (from, to) = (nodes[i], nodes[j]);
+            let (from, to, start_s) = (nodes[i], nodes[j], starts[m]);
             let options = Options::default();
             let problem = as_written(mission, wind, from, to, start_s);
             let ends = || {
                 let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
-                departures[i]
+                departures[m][i]
                     .get_or_init(|| test(&from.config, End::Departure))
                     .map(|o| (o, End::Departure))
                     .or_else(|| {
-                        arrivals[j]
+                        arrivals[m][j]
                             .get_or_init(|| test(&to.config, End::Arrival))
                             .map(|o| (o, End::Arrival))
                     })
             };
-            entry_with_ends(mission, wind, (from, i == 0), (to, j == 0), start_s, ends)
+            let (from_end, to_end) = ((from, i == 0), (to, j == 0));
+            entry_with_ends(mission, wind, from_end, to_end, start_s, &options, ends)
         })
         .collect();
     let mut entries = entries.into_iter();
-    let rows: Vec<Vec<Result<f64, GeometricError>>> =
-        (0..n).map(|_| entries.by_ref().take(n).collect()).collect();
-    let mut blocked = Vec::new();
-    let seconds = rows
-        .into_iter()
-        .enumerate()
-        .map(|(i, row)| {
-            row.into_iter()
-                .enumerate()
-                .map(|(j, r)| match r {
-                    Ok(t) => Some(t),
-                    Err(e) => {
-                        blocked.push((i, j, e));
-                        None
-                    }
+    starts
+        .iter()
+        .map(|_| {
+            let mut blocked = Vec::new();
+            let seconds = (0..n)
+                .map(|i| {
+                    entries
+                        .by_ref()
+                        .take(n)
+                        .enumerate()
+                        .map(|(j, r)| match r {
+                            Ok(t) => Some(t),
+                            Err(e) => {
+                                blocked.push((i, j, e));
+                                None
+                            }
+                        })
+                        .collect()
                 })
-                .collect()
+                .collect();
+            TravelTimes { seconds, blocked }
         })
-        .collect();
-    TravelTimes { seconds, blocked }
+        .collect()
 }
 
 /// One entry of the matrix: the fast generator's time from `from` to `to` (each with whether
-/// it is the base), yaws included, in the forecast of mission time `start_s`.
+/// it is the base), yaws included, in the forecast of mission time `start_s`, by the generator
+/// with `options` (the matrix's: `Options::default()`).
 pub fn entry(
     mission: &Mission,
     wind: &WindField,
     from: (&Node, bool),
     to: (&Node, bool),
     start_s: f64,
+    options: &Options,
 ) -> Result<f64, GeometricError> {
     let problem = as_written(mission, wind, from.0, to.0, start_s);
-    let ends = || trapped_ends(&problem, &from.0.config, &to.0.config, &Options::default());
-    entry_with_ends(mission, wind, from, to, start_s, ends)
+    let ends = || trapped_ends(&problem, &from.0.config, &to.0.config, options);
+    entry_with_ends(mission, wind, from, to, start_s, options, ends)
 }
 
 /// [`entry`] given the fail-fast test of its ends (`trapped_end` of the start as a departure,
@@ -116,6 +136,7 @@ fn entry_with_ends(
     (from, from_base): (&Node, bool),
     (to, to_base): (&Node, bool),
     start_s: f64,
+    options: &Options,
     ends: impl FnOnce() -> Option<(usize, End)>,
 ) -> Result<f64, GeometricError> {
     if hover::stops(mission) {
@@ -128,14 +149,14 @@ fn entry_with_ends(
             &to.config,
             to_base,
             start_s,
-            geometric::leg_time,
+            |p| geometric::leg_time_with(p, options),
         )
         .map(|(_, s, t)| s.departure_yaw_s + t + s.arrival_yaw_s);
     }
     let may_yaw = hover::may_yaw(mission, from_base, from.dwell_s);
     let problem = as_written(mission, wind, from, to, start_s);
     let yaw_rate = hover::yaw_rate_radps(mission);
-    hover::departure_with_ends(&problem, may_yaw, yaw_rate, ends).map(|(d, t)| d.yaw_s + t)
+    hover::departure_with_ends(&problem, may_yaw, yaw_rate, options, ends).map(|(d, t)| d.yaw_s + t)
 }
 
 /// The leg between two nodes' configurations as written, in the mission's limits and

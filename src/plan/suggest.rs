@@ -108,6 +108,13 @@ const NEIGHBOURS: usize = 2;
 /// Candidates planned (those the fail-fast test does not reject), at most.
 const PLANNED: usize = 8;
 
+/// The wind solves a candidate's leg may spend (`geometric::Options::max_solves`): 400, the
+/// p99 of the travel-time matrix's legs among obstacles that succeed (corpus seeds 970000-970199:
+/// median 203, p99 404 of those above 150), so that a candidate that does not work costs
+/// 40 % of a matrix entry that fails. A leg found within it is found by the matrix's larger
+/// budget, so a fix found is one that plans.
+const CANDIDATE_SOLVES: u32 = 400;
+
 /// The smallest change that gives `nodes[i]` (not the base) a trajectory out to and one in
 /// from its nearest nodes, in every segment of the forecast (the point may be flown at any
 /// time); `None` when no candidate does (module doc).
@@ -116,7 +123,10 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
     let node = nodes[i];
     let limits = &mission.limits;
     let near = neighbours(nodes, i);
-    let options = Options::default();
+    let options = Options {
+        max_solves: CANDIDATE_SOLVES,
+        ..Options::default()
+    };
     let trapped = |c: &Configuration, start_s: f64| {
         let p = LegProblem {
             from: *c,
@@ -139,7 +149,7 @@ pub fn isolated(mission: &Mission, nodes: &[&Node], i: usize, wind: &WindField) 
         }
         *planned += 1;
         let entry = |a: (&Node, bool), b: (&Node, bool), t: f64| {
-            matrix::entry(mission, wind, a, b, t).is_ok()
+            matrix::entry(mission, wind, a, b, t, &options).is_ok()
         };
         // Every (forecast, neighbour) pair at once, in parallel: a way out in every forecast,
         // then a way in.

@@ -151,6 +151,7 @@ pub fn inspection_tours(
                 tour: over.nodes.iter().map(|&i| nodes[i].name.clone()).collect(),
                 flight_time_s: over.flight_time_s,
                 endurance_s: endurance,
+                suggested_endurance_s: minutes * 60.0,
                 help: format!(
                     "raise the vehicle's `endurance` to at least `{minutes} min` (this tour, \
                      the reserve kept), or shorten the dwells: the refined legs are slower than \
@@ -173,15 +174,14 @@ pub fn inspection_tours(
 /// forbidden only when none has (module doc, 1).
 fn forecast_matrices(mission: &Mission, wind: &WindField) -> (TravelTimes, Vec<Segment>) {
     let starts: Vec<f64> = std::iter::once(0.0).chain(wind.switching_times()).collect();
+    let matrices = matrix::travel_times_at(mission, &matrix::mission_nodes(mission), wind, &starts);
     let segments: Vec<Segment> = starts
         .into_iter()
-        .map(|at| {
-            let t = matrix::travel_times(mission, &matrix::mission_nodes(mission), wind, at);
-            Segment {
-                from_s: at,
-                seconds: t.seconds,
-                blocked: t.blocked,
-            }
+        .zip(matrices)
+        .map(|(at, t)| Segment {
+            from_s: at,
+            seconds: t.seconds,
+            blocked: t.blocked,
         })
         .collect();
     let mut seconds = segments[0].seconds.clone();
@@ -316,6 +316,38 @@ fn route_points(
     travel: &[Vec<Option<f64>>],
 ) -> Result<Vec<Vec<usize>>, PlanError> {
     let endurance = mission.vehicle.tour_budget_s();
+    let solution = match search_routes(mission, nodes, travel, endurance) {
+        // Every point fits a tour of its own (`check_servable`), yet no set of tours serves
+        // them all: points reached only through the same others. Said so with the endurance
+        // that routes them.
+        Err(route::RouteError::NoFeasibleSolution { vehicles }) if endurance.is_some() => {
+            return Err(endurance_short(mission, nodes, travel, vehicles));
+        }
+        found => found.map_err(|e| unservable(mission, nodes, travel, e))?,
+    };
+    for r in &solution.routes {
+        let path: Vec<usize> = std::iter::once(0)
+            .chain(r.iter().copied())
+            .chain(std::iter::once(0))
+            .collect();
+        if let Some(w) = path.windows(2).find(|w| travel[w[0]][w[1]].is_none()) {
+            return Err(PlanError::Blocked {
+                from: nodes[w[0]].name.clone(),
+                to: nodes[w[1]].name.clone(),
+            });
+        }
+    }
+    Ok(solution.routes)
+}
+
+/// The router's best tours over `travel` within the tour budget `endurance` (s): two searches
+/// from different seeds, the cheaper kept.
+fn search_routes(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    travel: &[Vec<Option<f64>>],
+    endurance: Option<f64>,
+) -> Result<route::Solution, route::RouteError> {
     // Forbidden arcs: dearer than the endurance and than any tour of known arcs (whose travel
     // is at most the sum of every known entry), so the router never keeps one.
     let known: f64 = travel.iter().flatten().flatten().sum();
@@ -345,26 +377,92 @@ fn route_points(
     };
     let seed = mission.planner.seed;
     let (first, second) = rayon::join(|| search(seed), || search(seed ^ SECOND_SEED));
-    let named = |e| unservable(mission, nodes, travel, e);
-    let (first, second) = (first.map_err(named)?, second.map_err(named)?);
-    let solution = if second.cost < first.cost {
+    let (first, second) = (first?, second?);
+    Ok(if second.cost < first.cost {
         second
     } else {
         first
+    })
+}
+
+/// Whole minutes of endurance [`endurance_short`] tries above the mission's, at most.
+const MAX_EXTRA_MINUTES: f64 = 64.0;
+
+/// Every point fits a tour of its own (`route::Instance::check_servable`'s bound), but no set
+/// of tours serves them all: `plan::endurance_too_short`, with the least whole minutes of
+/// endurance (the reserve kept) at which the router serves them, found by doubling then
+/// bisecting the extra minutes, and the tour that needs them.
+fn endurance_short(
+    mission: &Mission,
+    nodes: &[PlanNode],
+    travel: &[Vec<Option<f64>>],
+    vehicles: usize,
+) -> PlanError {
+    let failed = PlanError::Route(route::RouteError::NoFeasibleSolution { vehicles });
+    let (Some(budget_s), reserve_s) = (mission.vehicle.tour_budget_s(), mission.vehicle.reserve_s)
+    else {
+        return failed;
     };
-    for r in &solution.routes {
+    let minutes = ((budget_s + reserve_s) / 60.0).ceil();
+    let routes_at = |extra: f64| {
+        let limit = (minutes + extra) * 60.0 - reserve_s;
+        search_routes(mission, nodes, travel, Some(limit)).ok()
+    };
+    // Doubling: `low` extra minutes fail, `high` serve.
+    let (mut low, mut high) = (0.0, 1.0);
+    let mut found = loop {
+        match routes_at(high) {
+            Some(s) => break s,
+            None if high >= MAX_EXTRA_MINUTES => return failed,
+            None => (low, high) = (high, 2.0 * high),
+        }
+    };
+    while high - low > 1.0 {
+        let mid = ((low + high) / 2.0_f64).floor();
+        match routes_at(mid) {
+            Some(s) => (high, found) = (mid, s),
+            None => low = mid,
+        }
+    }
+    // The tour of the solution that needs the most time (dwells included).
+    let duration = |r: &Vec<usize>| -> f64 {
         let path: Vec<usize> = std::iter::once(0)
             .chain(r.iter().copied())
             .chain(std::iter::once(0))
             .collect();
-        if let Some(w) = path.windows(2).find(|w| travel[w[0]][w[1]].is_none()) {
-            return Err(PlanError::Blocked {
-                from: nodes[w[0]].name.clone(),
-                to: nodes[w[1]].name.clone(),
-            });
-        }
+        let travel_s: f64 = path
+            .windows(2)
+            .map(|w| travel[w[0]][w[1]].unwrap_or(f64::INFINITY))
+            .sum();
+        travel_s + r.iter().map(|&i| nodes[i].dwell_s).sum::<f64>()
+    };
+    let Some((tour, flight_time_s)) = found
+        .routes
+        .iter()
+        .map(|r| (r, duration(r)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+    else {
+        return failed;
+    };
+    let endurance_min = minutes + high;
+    let mut names = vec![nodes[0].name.clone()];
+    names.extend(tour.iter().map(|&i| nodes[i].name.clone()));
+    names.push(nodes[0].name.clone());
+    PlanError::EnduranceShort {
+        tour: names,
+        flight_time_s,
+        budget_s,
+        endurance_s: endurance_min * 60.0,
+        help: format!(
+            "raise the vehicle's `endurance` to at least `{endurance_min} min`{}: then a set of \
+             tours serves every point; or move the base closer, or shorten the dwells",
+            if reserve_s > 0.0 {
+                " (the reserve kept)"
+            } else {
+                ""
+            },
+        ),
     }
-    Ok(solution.routes)
 }
 
 /// A leg of a tour that has no trajectory: its arc, its start (mission time, s) and why.
@@ -403,6 +501,7 @@ fn unservable(
         point: point.name.clone(),
         round_trip_s,
         budget_s: limit,
+        endurance_s: minutes * 60.0,
         help: format!(
             "raise the vehicle's `endurance` to at least `{minutes} min`{}: then a tour serves \
              `{}` alone; or move the base closer, or shorten the dwell",
@@ -634,6 +733,54 @@ mission "five points" {
         }
         // The same mission and seed: the same plan.
         assert_eq!(crate::plan::compile(&mission).ok(), Some(plan));
+    }
+
+    /// Points 1 and 2 of `SMALL` (dwell 20 s) are left only toward point 3, which reaches the
+    /// base: each fits a tour with 3 (10 + 20 + 10 + 20 + 10 = 70 s of a 150 s budget), both
+    /// need it, and the only tour of all three, 0-1-2-3-0, takes 10 + 20 + 100 + 20 + 10 + 20 +
+    /// 10 = 190 s. The router refuses at 150 s, names 4 min, and routes at 4 min.
+    #[test]
+    fn points_that_share_their_way_back_get_the_endurance_that_routes_them() {
+        let mut mission = crate::check_source(SMALL).mission.expect("checks");
+        let crate::ir::Task::Inspect(points) = &mission.task else {
+            panic!("an inspection")
+        };
+        let nodes: Vec<PlanNode> = std::iter::once(PlanNode {
+            name: mission.base.name.clone(),
+            role: NodeRole::Base,
+            config: mission.base.config,
+            dwell_s: 0.0,
+        })
+        .chain(inspection_nodes(points))
+        .collect();
+        let far = 200.0;
+        let mut travel = vec![vec![Some(far); 6]; 6];
+        for (i, row) in travel.iter_mut().enumerate() {
+            row[i] = Some(0.0);
+        }
+        travel[0] = vec![Some(10.0); 6];
+        travel[0][0] = Some(0.0);
+        for (from, to, s) in [(1, 3, 10.0), (2, 3, 10.0), (1, 2, 100.0), (3, 0, 10.0)] {
+            travel[from][to] = Some(s);
+        }
+        for i in [4, 5] {
+            travel[i][0] = Some(10.0);
+        }
+        let refused = route_points(&mission, &nodes, &travel);
+        let Err(PlanError::EnduranceShort {
+            endurance_s, tour, ..
+        }) = &refused
+        else {
+            panic!("{refused:?}")
+        };
+        // Whole minutes, exactly.
+        assert!((*endurance_s - 240.0).abs() < 1e-9, "{endurance_s}");
+        assert_eq!(tour, &["home", "a", "b", "c", "home"]);
+        let suggested = refused.unwrap_err().suggested_endurance_s();
+        assert!(suggested.is_some_and(|s| (s - 240.0).abs() < 1e-9));
+        mission.vehicle.endurance_s = Some(240.0);
+        let routes = route_points(&mission, &nodes, &travel).expect("routes at 4 min");
+        assert!(routes.contains(&vec![1, 2, 3]), "{routes:?}");
     }
 
     #[test]

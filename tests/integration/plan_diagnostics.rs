@@ -205,7 +205,20 @@ fn plan_errors() {
                 tour: vec!["home".into(), "P1".into(), "home".into()],
                 flight_time_s: 731.5,
                 endurance_s: 690.0,
+                suggested_endurance_s: 780.0,
                 help: "raise the vehicle's `endurance` to at least `13 min` (this tour, the reserve kept), or shorten the dwells: the refined legs are slower than the fast generator's estimates".into(),
+            },
+        ),
+        // Built from the variant: the real case (points left only through the same others)
+        // needs a matrix no cheap mission gives; `plan::tours`'s unit test builds one.
+        (
+            "plan__endurance_too_short",
+            PlanError::EnduranceShort {
+                tour: vec!["home".into(), "side 2".into(), "top 5".into(), "top 1".into(), "home".into()],
+                flight_time_s: 277.3,
+                budget_s: 240.0,
+                endurance_s: 360.0,
+                help: "raise the vehicle's `endurance` to at least `6 min` (the reserve kept): then a set of tours serves every point; or move the base closer, or shorten the dwells".into(),
             },
         ),
     ];

@@ -125,6 +125,10 @@ pub struct Options {
     /// Run [`reach::trapped`] before searching detours (on by default; off only to compare
     /// with the exhaustive search).
     pub fail_fast: bool,
+    /// The wind solves a leg's search among obstacles may spend ([`route::MAX_SOLVES`] by
+    /// default; a quarter as many again for its escape maneuvers). A leg found within a
+    /// smaller budget is found within a larger one: the search's order does not depend on it.
+    pub max_solves: u32,
 }
 
 impl Default for Options {
@@ -133,6 +137,7 @@ impl Default for Options {
             sample_step_s: timeline::DEFAULT_STEP_S,
             search: Search::default(),
             fail_fast: true,
+            max_solves: route::MAX_SOLVES,
         }
     }
 }
@@ -184,7 +189,8 @@ pub fn leg_time_with(problem: &LegProblem, options: &Options) -> Result<f64, Geo
 /// [`route::route_with_ends`]; the travel-time matrix tests each node once).
 pub fn leg_time_with_ends(
     problem: &LegProblem,
+    options: &Options,
     ends: impl FnOnce() -> Option<(usize, reach::End)>,
 ) -> Result<f64, GeometricError> {
-    Ok(route::route_with_ends(problem, &Options::default(), ends)?.duration_s())
+    Ok(route::route_with_ends(problem, options, ends)?.duration_s())
 }

@@ -21,7 +21,7 @@ use super::{clearance, maneuver, tangent, wind, GeometricError, Options};
 /// 2000-2060) the searches that succeed spend at most 600, 320 at p99, the median 134. A
 /// hopeless leg spends all of it: the budget sets how long a mission that is refused takes
 /// (`docs/planning.md`, "Obstacles").
-const MAX_SOLVES: u32 = 1_000;
+pub const MAX_SOLVES: u32 = 1_000;
 use crate::ir::Configuration;
 use crate::plan::LegProblem;
 
@@ -107,7 +107,7 @@ pub fn route_with_ends(
             });
         }
     }
-    let effort = Effort::new(MAX_SOLVES);
+    let effort = Effort::new(options.max_solves);
     if let Some(leg) = families::single_family(
         problem,
         from,
@@ -123,7 +123,7 @@ pub fn route_with_ends(
     match (found, hit) {
         (Ok(legs), _) => Ok(Route { legs }),
         (Err(Failure::Stuck), Ok(i)) => {
-            match maneuver::escape(problem, options, &Effort::new(MAX_SOLVES / 4)) {
+            match maneuver::escape(problem, options, &Effort::new(options.max_solves / 4)) {
                 Some(legs) => Ok(Route { legs }),
                 None => Err(GeometricError::PathBlocked { obstacle: name(i) }),
             }
