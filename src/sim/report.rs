@@ -78,6 +78,10 @@ pub struct Report {
     pub anticipated_updates: usize,
     /// Smallest distance to an obstacle's surface over the flight; `None` without obstacles.
     pub min_clearance_m: Option<f64>,
+    /// Sign changes per second of each commanded rate (path-angle rate, turn rate,
+    /// acceleration; the airship's actuator rates measured against the same limits) while
+    /// flying a reference: the chatter figure (`docs/simulation.md`).
+    pub chatter_per_s: [f64; 3],
     pub collision: bool,
     pub tours: Vec<TourReport>,
     /// Flown time of a track mission's reference, s (`None` for tours).
@@ -132,6 +136,7 @@ impl Report {
             self.min_clearance_m.unwrap_or(0.0),
             self.track_s.unwrap_or(0.0),
         ];
+        numbers.extend(self.chatter_per_s);
         for t in &self.tours {
             numbers.extend([
                 t.planned_s,

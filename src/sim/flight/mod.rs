@@ -103,6 +103,7 @@ pub fn fly(mission: &Mission, plan: &Plan, truth: &WindField) -> Result<Flight, 
         truth,
         record: Record::default(),
         errors: Errors::default(),
+        chatter: Chatter::default(),
         min_clearance_m: None,
         next_record_s: 0.0,
     };
@@ -163,6 +164,7 @@ pub fn fly(mission: &Mission, plan: &Plan, truth: &WindField) -> Result<Flight, 
         periodic_updates: tours.iter().map(|t| t.periodic_updates).sum(),
         anticipated_updates: tours.iter().map(|t| t.anticipated_updates).sum(),
         min_clearance_m: ctx.min_clearance_m,
+        chatter_per_s: ctx.chatter.per_s(),
         collision,
         tours,
         track_s,
@@ -201,6 +203,81 @@ fn kinematic_law(mission: &Mission, plan: &Plan) -> Result<Option<KinematicRclf>
     Ok(Some(synthesis::kinematic_law(&m, &points)?))
 }
 
+/// Sign changes of each commanded rate while flying a reference (not dwelling): the chatter
+/// figure of the report. A change is counted when a rate goes from at least
+/// [`CHATTER_FRACTION`] of its bound on one side to as much on the other (so a rate dithering
+/// about zero is not counted; a rate flipping between its bounds is, every time).
+#[derive(Debug, Default)]
+struct Chatter {
+    /// The side (+1, -1; 0 before the first) each rate was last on.
+    side: [i8; 3],
+    changes: [usize; 3],
+    flying_s: f64,
+    /// The last instant counted, s.
+    last_s: Option<f64>,
+}
+
+/// Of a rate's bound: the swing a sign change must reach on each side.
+pub const CHATTER_FRACTION: f64 = 0.1;
+
+impl Chatter {
+    fn add(&mut self, t_s: f64, control: &[f64; 3], bounds: &[f64; 3]) {
+        // Control instants are one period apart; a gap (a dwell, a turnaround) is not flying.
+        if let Some(dt) = self.last_s.map(|last| t_s - last).filter(|dt| *dt < 1.0) {
+            self.flying_s += dt.max(0.0);
+        }
+        self.last_s = Some(t_s);
+        for k in 0..3 {
+            let threshold = CHATTER_FRACTION * bounds[k];
+            let side = if control[k] >= threshold {
+                1
+            } else if control[k] <= -threshold {
+                -1
+            } else {
+                continue;
+            };
+            if self.side[k] != 0 && self.side[k] != side {
+                self.changes[k] += 1;
+            }
+            self.side[k] = side;
+        }
+    }
+
+    fn per_s(&self) -> [f64; 3] {
+        self.changes.map(|n| {
+            if self.flying_s > 0.0 {
+                n as f64 / self.flying_s
+            } else {
+                0.0
+            }
+        })
+    }
+}
+
+#[cfg(test)]
+mod chatter_tests {
+    use super::Chatter;
+
+    /// A rate flipping between its bounds every 0.1 s control period changes sign 10 times a
+    /// second; one dithering within 10 % of its bound about zero, or holding a side, never.
+    #[test]
+    fn flips_between_bounds_count_and_dither_does_not() {
+        let bounds = [1.0, 2.0, 3.0];
+        let mut c = Chatter::default();
+        for k in 0..=100 {
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            c.add(0.1 * k as f64, &[s, 0.1 * s, 3.0], &bounds);
+        }
+        let per_s = c.per_s();
+        // 100 flips over 10 s of flight.
+        assert!((per_s[0] - 10.0).abs() < 1e-9, "{per_s:?}");
+        assert_eq!((c.changes[1], c.changes[2]), (0, 0));
+        // A gap of a dwell (10 s) is not flight time.
+        c.add(20.0, &[1.0, 0.0, 3.0], &bounds);
+        assert!((c.per_s()[0] - 10.0).abs() < 1e-9);
+    }
+}
+
 #[derive(Debug, Default)]
 struct Errors {
     max_m: f64,
@@ -229,6 +306,7 @@ struct Context<'a> {
     truth: &'a WindField,
     record: Record,
     errors: Errors,
+    chatter: Chatter,
     min_clearance_m: Option<f64>,
     next_record_s: f64,
 }
@@ -304,6 +382,11 @@ impl Context<'_> {
         };
         if i.reference.is_some() && !i.dwelling {
             self.errors.add(error_m);
+            let l = &self.mission.limits;
+            let bound = |r: &crate::ir::Interval| r.max.max(-r.min);
+            let climb = l.vertical.map_or(0.0, |v| bound(&v.climb_rate_radps));
+            let bounds = [climb, bound(&l.turn_rate_radps), bound(&l.accel_mps2)];
+            self.chatter.add(i.t, &i.control, &bounds);
         }
         if i.t + 1e-9 >= self.next_record_s {
             self.next_record_s = i.t + RECORD_PERIOD_S;
