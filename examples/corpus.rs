@@ -11,6 +11,9 @@
 //! that failed to `DIR/corpus-SEED.mission`, so that `missionc plan` reproduces it (`--all`:
 //! every mission).
 
+mod common;
+
+use common::{median_p95_max, seeds_row};
 use missionc::corpus::{generate, Generated};
 use missionc::ir::{Mission, Task};
 use missionc::plan::suggest::Fix;
@@ -111,7 +114,7 @@ fn run(g: &Generated) -> Outcome {
                 _ => e.suggested_endurance_s().is_some_and(|endurance_s| {
                     let mut m = mission.clone();
                     m.vehicle.endurance_s = Some(endurance_s);
-                    missionc::plan::compile(&m).is_ok_and(|plan| verified(&m, &plan).is_ok())
+                    plans(&m)
                 }),
             };
             if fixed {
@@ -144,7 +147,12 @@ fn fixed_plans(mission: &Mission, fixes: &[Fix]) -> bool {
             }
         }
     }
-    missionc::plan::compile(&m).is_ok_and(|plan| verified(&m, &plan).is_ok())
+    plans(&m)
+}
+
+/// Whether `mission` plans, every leg verified.
+fn plans(mission: &Mission) -> bool {
+    missionc::plan::compile(mission).is_ok_and(|plan| verified(mission, &plan).is_ok())
 }
 
 /// Every leg of the plan passes `verify`.
@@ -162,14 +170,6 @@ fn verified(mission: &Mission, plan: &Plan) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-fn percentile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let k = ((sorted.len() as f64 - 1.0) * q).round() as usize;
-    sorted[k.min(sorted.len() - 1)]
 }
 
 fn main() -> ExitCode {
@@ -266,7 +266,7 @@ fn main() -> ExitCode {
         clean += 1;
     }
     times.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let seconds: Vec<f64> = times.iter().map(|t| t.0).collect();
+    let mut seconds: Vec<f64> = times.iter().map(|t| t.0).collect();
     println!();
     println!("seeds {}..{}", a.seed, a.seed + a.count - 1);
     println!("| | missions |");
@@ -281,24 +281,15 @@ fn main() -> ExitCode {
         100.0 * planned as f64 / clean.max(1) as f64
     );
     for (code, seeds) in &fixed {
-        let list: Vec<String> = seeds.iter().take(12).map(u64::to_string).collect();
-        println!(
-            "| refused by plan with a fix that plans: {code} | {} (seeds {}) |",
-            seeds.len(),
-            list.join(", ")
-        );
+        let label = format!("refused by plan with a fix that plans: {code}");
+        println!("{}", seeds_row(&label, seeds, 12));
     }
     if !fixed.is_empty() {
         let all: usize = fixed.values().map(Vec::len).sum();
         println!("| of which the first point's reason is proven (`trapped`) | {proven} of {all} |");
     }
     for (code, seeds) in &failures {
-        let list: Vec<String> = seeds.iter().take(12).map(u64::to_string).collect();
-        println!(
-            "| failed: {code} | {} (seeds {}) |",
-            seeds.len(),
-            list.join(", ")
-        );
+        println!("{}", seeds_row(&format!("failed: {code}"), seeds, 12));
     }
     println!();
     println!("| structure / vehicle | planned | refused with a working fix | failed |");
@@ -308,18 +299,13 @@ fn main() -> ExitCode {
     }
     println!();
     println!(
-        "plan time (s): median {:.3}, p95 {:.3}, max {:.3} over {} plans",
-        percentile(&seconds, 0.5),
-        percentile(&seconds, 0.95),
-        seconds.last().copied().unwrap_or(f64::NAN),
+        "plan time (s): {} over {} plans",
+        median_p95_max(&mut seconds, 3),
         seconds.len()
     );
-    planned_s.sort_by(f64::total_cmp);
     println!(
-        "of which planned: median {:.3}, p95 {:.3}, max {:.3} over {} plans",
-        percentile(&planned_s, 0.5),
-        percentile(&planned_s, 0.95),
-        planned_s.last().copied().unwrap_or(f64::NAN),
+        "of which planned: {} over {} plans",
+        median_p95_max(&mut planned_s, 3),
         planned_s.len()
     );
     let slowest: Vec<String> = times

@@ -8,8 +8,11 @@
 //! cargo run --release --example flights -- [--count N] [--seed S] [--monte-carlo K] [--quiet]
 //! ```
 
+mod common;
+
+use common::{median_p95_max, percentile, seeds_row};
 use missionc::corpus::generate;
-use missionc::ir::{Mission, VehicleKind};
+use missionc::ir::VehicleKind;
 use missionc::sim::flight::{fly, Flight};
 use missionc::sim::monte_carlo::monte_carlo;
 use missionc::sim::report::PointOutcome;
@@ -65,14 +68,6 @@ struct Flown {
     monte_carlo: Option<(usize, usize, usize)>,
 }
 
-fn vehicle_name(m: &Mission) -> &'static str {
-    match m.vehicle.kind {
-        VehicleKind::PointMass => "point_mass",
-        VehicleKind::Quadrotor(_) => "quadrotor",
-        VehicleKind::Airship(_) => "airship",
-    }
-}
-
 /// Plans and flies seed `seed`; `None` when it does not check clean or plan.
 fn fly_seed(seed: u64, runs: usize) -> Option<Flown> {
     let g = generate(seed);
@@ -80,7 +75,7 @@ fn fly_seed(seed: u64, runs: usize) -> Option<Flown> {
     let errors = outcome.has_errors();
     let mission = outcome.mission.filter(|_| !errors)?;
     let plan = missionc::plan::compile(&mission).ok()?;
-    let kind = format!("{} / {}", g.structure.name(), vehicle_name(&mission));
+    let kind = format!("{} / {}", g.structure.name(), g.vehicle.name());
     let clock = Instant::now();
     let flight = fly(&mission, &plan, &WindField::new(&mission.wind)).map_err(|e| e.to_string());
     let flight_wall_s = clock.elapsed().as_secs_f64();
@@ -108,14 +103,6 @@ fn fly_seed(seed: u64, runs: usize) -> Option<Flown> {
         flight_wall_s,
         monte_carlo,
     })
-}
-
-fn percentile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let k = ((sorted.len() as f64 - 1.0) * q).round() as usize;
-    sorted[k.min(sorted.len() - 1)]
 }
 
 /// Why a flight failed, in words (the first reason that applies).
@@ -236,12 +223,7 @@ fn main() -> ExitCode {
         100.0 * succeeded as f64 / n.max(1) as f64
     );
     for (why, seeds) in &reasons {
-        let list: Vec<String> = seeds.iter().take(10).map(u64::to_string).collect();
-        println!(
-            "| failed: {why} | {} (seeds {}) |",
-            seeds.len(),
-            list.join(", ")
-        );
+        println!("{}", seeds_row(&format!("failed: {why}"), seeds, 10));
     }
     println!("| flown inside the clearance | {intrusions} |");
     println!("| closer than half the clearance | {half} |");
@@ -252,24 +234,18 @@ fn main() -> ExitCode {
         println!("| {kind} | {k} | {ok} |");
     }
     println!();
-    dwell_m.sort_by(f64::total_cmp);
     println!(
-        "quadrotor dwell, farthest from the point (m): median {:.2}, p95 {:.2}, max {:.2} over {} points",
-        percentile(&dwell_m, 0.5),
-        percentile(&dwell_m, 0.95),
-        dwell_m.last().copied().unwrap_or(f64::NAN),
+        "quadrotor dwell, farthest from the point (m): {} over {} points",
+        median_p95_max(&mut dwell_m, 2),
         dwell_m.len()
     );
     for (k, name) in ["path-angle rate", "turn rate", "acceleration"]
         .iter()
         .enumerate()
     {
-        chatter[k].sort_by(f64::total_cmp);
         println!(
-            "chatter of the {name} (sign changes per second of flight): median {:.2}, p95 {:.2}, max {:.2}",
-            percentile(&chatter[k], 0.5),
-            percentile(&chatter[k], 0.95),
-            chatter[k].last().copied().unwrap_or(f64::NAN)
+            "chatter of the {name} (sign changes per second of flight): {}",
+            median_p95_max(&mut chatter[k], 2)
         );
     }
     if a.monte_carlo > 0 {

@@ -240,7 +240,7 @@ pub enum PlanError {
     )]
     Blocked { from: String, to: String },
     #[error(
-        "the tour {tour:?} takes {flight_time_s:.1} s with its refined trajectories, more than its budget of {endurance_s:.1} s (the endurance less the reserve), after {} routing rounds",
+        "the tour {tour:?} takes {flight_time_s:.1} s with its refined trajectories, more than its budget of {budget_s:.1} s (the endurance less the reserve), after {} routing rounds",
         super::tours::MAX_ROUNDS
     )]
     #[diagnostic(code(plan::endurance_broken))]
@@ -248,9 +248,9 @@ pub enum PlanError {
         tour: Vec<String>,
         flight_time_s: f64,
         /// The tour budget: the endurance less the reserve.
-        endurance_s: f64,
+        budget_s: f64,
         /// The endurance (whole minutes, the reserve kept) that takes this tour.
-        suggested_endurance_s: f64,
+        endurance_s: f64,
         #[help]
         help: String,
     },
@@ -261,11 +261,8 @@ impl PlanError {
     pub fn suggested_endurance_s(&self) -> Option<f64> {
         match self {
             PlanError::Unservable { endurance_s, .. }
-            | PlanError::EnduranceShort { endurance_s, .. } => Some(*endurance_s),
-            PlanError::EnduranceBroken {
-                suggested_endurance_s,
-                ..
-            } => Some(*suggested_endurance_s),
+            | PlanError::EnduranceShort { endurance_s, .. }
+            | PlanError::EnduranceBroken { endurance_s, .. } => Some(*endurance_s),
             _ => None,
         }
     }

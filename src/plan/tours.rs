@@ -150,8 +150,8 @@ pub fn inspection_tours(
             return Err(PlanError::EnduranceBroken {
                 tour: over.nodes.iter().map(|&i| nodes[i].name.clone()).collect(),
                 flight_time_s: over.flight_time_s,
-                endurance_s: endurance,
-                suggested_endurance_s: minutes * 60.0,
+                budget_s: endurance,
+                endurance_s: minutes * 60.0,
                 help: format!(
                     "raise the vehicle's `endurance` to at least `{minutes} min` (this tour, \
                      the reserve kept), or shorten the dwells: the refined legs are slower than \
@@ -316,15 +316,16 @@ fn route_points(
     travel: &[Vec<Option<f64>>],
 ) -> Result<Vec<Vec<usize>>, PlanError> {
     let endurance = mission.vehicle.tour_budget_s();
-    let solution = match search_routes(mission, nodes, travel, endurance) {
-        // Every point fits a tour of its own (`check_servable`), yet no set of tours serves
-        // them all: points reached only through the same others. Said so with the endurance
-        // that routes them.
-        Err(route::RouteError::NoFeasibleSolution { vehicles }) if endurance.is_some() => {
-            return Err(endurance_short(mission, nodes, travel, vehicles));
-        }
-        found => found.map_err(|e| unservable(mission, nodes, travel, e))?,
-    };
+    let solution =
+        match routing_instance(nodes, travel, endurance).and_then(|i| search_routes(mission, &i)) {
+            // Every point fits a tour of its own (`check_servable`), yet no set of tours serves
+            // them all: points reached only through the same others. Said so with the endurance
+            // that routes them.
+            Err(route::RouteError::NoFeasibleSolution { vehicles }) if endurance.is_some() => {
+                return Err(endurance_short(mission, nodes, travel, vehicles));
+            }
+            found => found.map_err(|e| unservable(mission, nodes, travel, e))?,
+        };
     for r in &solution.routes {
         let path: Vec<usize> = std::iter::once(0)
             .chain(r.iter().copied())
@@ -340,14 +341,13 @@ fn route_points(
     Ok(solution.routes)
 }
 
-/// The router's best tours over `travel` within the tour budget `endurance` (s): two searches
-/// from different seeds, the cheaper kept.
-fn search_routes(
-    mission: &Mission,
+/// The routing instance of `travel` (the nodes' dwells as service) within the tour budget
+/// `endurance` (s).
+fn routing_instance(
     nodes: &[PlanNode],
     travel: &[Vec<Option<f64>>],
     endurance: Option<f64>,
-) -> Result<route::Solution, route::RouteError> {
+) -> Result<route::Instance, route::RouteError> {
     // Forbidden arcs: dearer than the endurance and than any tour of known arcs (whose travel
     // is at most the sum of every known entry), so the router never keeps one.
     let known: f64 = travel.iter().flatten().flatten().sum();
@@ -357,10 +357,18 @@ fn search_routes(
         .map(|r| r.iter().map(|x| x.unwrap_or(forbidden)).collect())
         .collect();
     let service: Vec<f64> = nodes.iter().map(|n| n.dwell_s).collect();
-    let mut instance = route::Instance::new(matrix, service)?;
-    if let Some(limit) = endurance {
-        instance = instance.with_max_duration(limit)?;
+    let instance = route::Instance::new(matrix, service)?;
+    match endurance {
+        Some(limit) => instance.with_max_duration(limit),
+        None => Ok(instance),
     }
+}
+
+/// The router's best tours of `instance`: two searches from different seeds, the cheaper kept.
+fn search_routes(
+    mission: &Mission,
+    instance: &route::Instance,
+) -> Result<route::Solution, route::RouteError> {
     // Two searches from different seeds on the two cores the plan has (nothing else runs
     // while it routes), the cheaper kept (the first on a tie): each is deterministic, so the
     // choice is too.
@@ -373,7 +381,7 @@ fn search_routes(
             max_stall: Some(ROUTING_STALL),
             seed,
         };
-        route::solve(&instance, &options)
+        route::solve(instance, &options)
     };
     let seed = mission.planner.seed;
     let (first, second) = rayon::join(|| search(seed), || search(seed ^ SECOND_SEED));
@@ -406,11 +414,14 @@ fn endurance_short(
     let minutes = ((budget_s + reserve_s) / 60.0).ceil();
     let routes_at = |extra: f64| {
         let limit = (minutes + extra) * 60.0 - reserve_s;
-        search_routes(mission, nodes, travel, Some(limit)).ok()
+        let instance = routing_instance(nodes, travel, Some(limit)).ok()?;
+        search_routes(mission, &instance)
+            .ok()
+            .map(|s| (instance, s))
     };
     // Doubling: `low` extra minutes fail, `high` serve.
     let (mut low, mut high) = (0.0, 1.0);
-    let mut found = loop {
+    let (mut instance, mut found) = loop {
         match routes_at(high) {
             Some(s) => break s,
             None if high >= MAX_EXTRA_MINUTES => return failed,
@@ -420,21 +431,14 @@ fn endurance_short(
     while high - low > 1.0 {
         let mid = ((low + high) / 2.0_f64).floor();
         match routes_at(mid) {
-            Some(s) => (high, found) = (mid, s),
+            Some((i, s)) => (high, instance, found) = (mid, i, s),
             None => low = mid,
         }
     }
     // The tour of the solution that needs the most time (dwells included).
-    let duration = |r: &Vec<usize>| -> f64 {
-        let path: Vec<usize> = std::iter::once(0)
-            .chain(r.iter().copied())
-            .chain(std::iter::once(0))
-            .collect();
-        let travel_s: f64 = path
-            .windows(2)
-            .map(|w| travel[w[0]][w[1]].unwrap_or(f64::INFINITY))
-            .sum();
-        travel_s + r.iter().map(|&i| nodes[i].dwell_s).sum::<f64>()
+    let duration = |r: &Vec<usize>| {
+        route::solution::route_travel(&instance, r)
+            + r.iter().map(|&i| instance.service(i)).sum::<f64>()
     };
     let Some((tour, flight_time_s)) = found
         .routes

@@ -204,8 +204,8 @@ fn plan_errors() {
             PlanError::EnduranceBroken {
                 tour: vec!["home".into(), "P1".into(), "home".into()],
                 flight_time_s: 731.5,
-                endurance_s: 690.0,
-                suggested_endurance_s: 780.0,
+                budget_s: 690.0,
+                endurance_s: 780.0,
                 help: "raise the vehicle's `endurance` to at least `13 min` (this tour, the reserve kept), or shorten the dwells: the refined legs are slower than the fast generator's estimates".into(),
             },
         ),

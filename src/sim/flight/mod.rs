@@ -103,7 +103,7 @@ pub fn fly(mission: &Mission, plan: &Plan, truth: &WindField) -> Result<Flight, 
         truth,
         record: Record::default(),
         errors: Errors::default(),
-        chatter: Chatter::default(),
+        chatter: Chatter::new(&mission.limits),
         min_clearance_m: None,
         next_record_s: 0.0,
     };
@@ -209,6 +209,8 @@ fn kinematic_law(mission: &Mission, plan: &Plan) -> Result<Option<KinematicRclf>
 /// about zero is not counted; a rate flipping between its bounds is, every time).
 #[derive(Debug, Default)]
 struct Chatter {
+    /// The swing a change must reach on each side, per rate (path angle, turn, speed).
+    thresholds: [f64; 3],
     /// The side (+1, -1; 0 before the first) each rate was last on.
     side: [i8; 3],
     changes: [usize; 3],
@@ -221,17 +223,31 @@ struct Chatter {
 pub const CHATTER_FRACTION: f64 = 0.1;
 
 impl Chatter {
-    fn add(&mut self, t_s: f64, control: &[f64; 3], bounds: &[f64; 3]) {
+    /// For the rate bounds of `limits` (the path-angle rate's 0 when planar).
+    fn new(limits: &crate::ir::Limits) -> Self {
+        let bound = |r: &crate::ir::Interval| r.max.max(-r.min);
+        let climb = limits.vertical.map_or(0.0, |v| bound(&v.climb_rate_radps));
+        let bounds = [
+            climb,
+            bound(&limits.turn_rate_radps),
+            bound(&limits.accel_mps2),
+        ];
+        Chatter {
+            thresholds: bounds.map(|b| CHATTER_FRACTION * b),
+            ..Chatter::default()
+        }
+    }
+
+    fn add(&mut self, t_s: f64, control: &[f64; 3]) {
         // Control instants are one period apart; a gap (a dwell, a turnaround) is not flying.
         if let Some(dt) = self.last_s.map(|last| t_s - last).filter(|dt| *dt < 1.0) {
             self.flying_s += dt.max(0.0);
         }
         self.last_s = Some(t_s);
-        for k in 0..3 {
-            let threshold = CHATTER_FRACTION * bounds[k];
-            let side = if control[k] >= threshold {
+        for (k, (&u, &threshold)) in control.iter().zip(&self.thresholds).enumerate() {
+            let side = if u >= threshold {
                 1
-            } else if control[k] <= -threshold {
+            } else if u <= -threshold {
                 -1
             } else {
                 continue;
@@ -256,24 +272,27 @@ impl Chatter {
 
 #[cfg(test)]
 mod chatter_tests {
-    use super::Chatter;
+    use super::{Chatter, CHATTER_FRACTION};
 
     /// A rate flipping between its bounds every 0.1 s control period changes sign 10 times a
     /// second; one dithering within 10 % of its bound about zero, or holding a side, never.
     #[test]
     fn flips_between_bounds_count_and_dither_does_not() {
         let bounds = [1.0, 2.0, 3.0];
-        let mut c = Chatter::default();
+        let mut c = Chatter {
+            thresholds: bounds.map(|b| CHATTER_FRACTION * b),
+            ..Chatter::default()
+        };
         for k in 0..=100 {
             let s = if k % 2 == 0 { 1.0 } else { -1.0 };
-            c.add(0.1 * k as f64, &[s, 0.1 * s, 3.0], &bounds);
+            c.add(0.1 * k as f64, &[s, 0.1 * s, 3.0]);
         }
         let per_s = c.per_s();
         // 100 flips over 10 s of flight.
         assert!((per_s[0] - 10.0).abs() < 1e-9, "{per_s:?}");
         assert_eq!((c.changes[1], c.changes[2]), (0, 0));
         // A gap of a dwell (10 s) is not flight time.
-        c.add(20.0, &[1.0, 0.0, 3.0], &bounds);
+        c.add(20.0, &[1.0, 0.0, 3.0]);
         assert!((c.per_s()[0] - 10.0).abs() < 1e-9);
     }
 }
@@ -382,11 +401,7 @@ impl Context<'_> {
         };
         if i.reference.is_some() && !i.dwelling {
             self.errors.add(error_m);
-            let l = &self.mission.limits;
-            let bound = |r: &crate::ir::Interval| r.max.max(-r.min);
-            let climb = l.vertical.map_or(0.0, |v| bound(&v.climb_rate_radps));
-            let bounds = [climb, bound(&l.turn_rate_radps), bound(&l.accel_mps2)];
-            self.chatter.add(i.t, &i.control, &bounds);
+            self.chatter.add(i.t, &i.control);
         }
         if i.t + 1e-9 >= self.next_record_s {
             self.next_record_s = i.t + RECORD_PERIOD_S;
