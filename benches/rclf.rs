@@ -2,7 +2,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use missionc::control::rclf::{
-    kinematic_schedule, Envelope, ErrorFrame, KinematicRclf, Reference, ScheduleMetric,
+    kinematic_schedule, Envelope, ErrorFrame, KinematicRclf, MinNormStep, Reference, ScheduleMetric,
 };
 use missionc::model::kinematic::RateLimits;
 use nalgebra::{SVector, Vector3};
@@ -44,6 +44,7 @@ fn bench_law(c: &mut Criterion) {
             speed_mps: (0.1, 20.0),
         },
         frame: ErrorFrame::default(),
+        step: MinNormStep::default(),
     };
     let reference = Reference {
         state: SVector::<f64, 6>::new(100.0, 200.0, 30.0, deg(10.0), deg(100.0), 13.0),

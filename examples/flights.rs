@@ -5,14 +5,14 @@
 //! success rate of K runs in random gusts per mission. `bench/flights.sh` runs it.
 //!
 //! ```text
-//! cargo run --release --example flights -- [--count N] [--seed S] [--monte-carlo K] [--quiet]
+//! cargo run --release --example flights -- [--count N] [--seed S] [--monte-carlo K] [--law thesis|product] [--quiet]
 //! ```
 
 mod common;
 
 use common::{median_p95_max, percentile, seeds_row};
 use missionc::corpus::generate;
-use missionc::ir::VehicleKind;
+use missionc::ir::{ControlLaw, VehicleKind};
 use missionc::sim::flight::{fly, Flight};
 use missionc::sim::monte_carlo::monte_carlo;
 use missionc::sim::report::PointOutcome;
@@ -27,6 +27,8 @@ struct Args {
     seed: u64,
     monte_carlo: usize,
     quiet: bool,
+    /// `--law thesis`: every mission flown by the thesis's law (the product's by default).
+    thesis: bool,
 }
 
 fn args() -> Result<Args, String> {
@@ -35,6 +37,7 @@ fn args() -> Result<Args, String> {
         seed: 1,
         monte_carlo: 0,
         quiet: false,
+        thesis: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -48,6 +51,11 @@ fn args() -> Result<Args, String> {
                     .map_err(|e| format!("--monte-carlo: {e}"))?
             }
             "--quiet" => a.quiet = true,
+            "--law" => match value()?.as_str() {
+                "thesis" => a.thesis = true,
+                "product" => a.thesis = false,
+                other => return Err(format!("--law: `thesis` or `product`, not {other}")),
+            },
             "--bench" => {}
             other => return Err(format!("unknown argument {other}")),
         }
@@ -59,6 +67,7 @@ fn args() -> Result<Args, String> {
 struct Flown {
     seed: u64,
     kind: String,
+    vehicle: &'static str,
     clearance_m: f64,
     quadrotor: bool,
     /// `Err`: the flight could not be flown (its diagnostic).
@@ -69,11 +78,14 @@ struct Flown {
 }
 
 /// Plans and flies seed `seed`; `None` when it does not check clean or plan.
-fn fly_seed(seed: u64, runs: usize) -> Option<Flown> {
+fn fly_seed(seed: u64, runs: usize, thesis: bool) -> Option<Flown> {
     let g = generate(seed);
     let outcome = missionc::check_source(&g.source);
     let errors = outcome.has_errors();
-    let mission = outcome.mission.filter(|_| !errors)?;
+    let mut mission = outcome.mission.filter(|_| !errors)?;
+    if thesis {
+        mission.control.law = ControlLaw::Thesis;
+    }
     let plan = missionc::plan::compile(&mission).ok()?;
     let kind = format!("{} / {}", g.structure.name(), g.vehicle.name());
     let clock = Instant::now();
@@ -97,6 +109,7 @@ fn fly_seed(seed: u64, runs: usize) -> Option<Flown> {
     Some(Flown {
         seed,
         kind,
+        vehicle: g.vehicle.name(),
         clearance_m,
         quadrotor: matches!(mission.vehicle.kind, VehicleKind::Quadrotor(_)),
         flight,
@@ -143,16 +156,17 @@ fn main() -> ExitCode {
     };
     let flown: Vec<Flown> = (a.seed..a.seed + a.count)
         .into_par_iter()
-        .filter_map(|seed| fly_seed(seed, a.monte_carlo))
+        .filter_map(|seed| fly_seed(seed, a.monte_carlo, a.thesis))
         .collect();
     // By kind: (flown, succeeded).
     let mut by_kind: BTreeMap<String, (usize, usize)> = BTreeMap::new();
     let mut reasons: BTreeMap<String, Vec<u64>> = BTreeMap::new();
     let (mut succeeded, mut intrusions, mut half) = (0usize, 0usize, 0usize);
     let mut dwell_m: Vec<f64> = Vec::new();
+    let mut dwell_deg: Vec<f64> = Vec::new();
     let mut walls: Vec<f64> = Vec::new();
-    // Chatter of each rate, per flight (sign changes per second).
-    let mut chatter: [Vec<f64>; 3] = Default::default();
+    // Chatter of each rate, per flight (sign changes per second), by vehicle.
+    let mut chatter: BTreeMap<&str, [Vec<f64>; 3]> = BTreeMap::new();
     let (mut mc_runs, mut mc_successes, mut mc_close) = (0usize, 0usize, 0usize);
     for f in &flown {
         let entry = by_kind.entry(f.kind.clone()).or_default();
@@ -174,8 +188,9 @@ fn main() -> ExitCode {
             }
         };
         let r = &flight.report;
+        let rates = chatter.entry(f.vehicle).or_default();
         for (k, c) in r.chatter_per_s.iter().enumerate() {
-            chatter[k].push(*c);
+            rates[k].push(*c);
         }
         if let Some(c) = r.min_clearance_m {
             // Up to the 1 mm of the clearance's rounding.
@@ -199,6 +214,14 @@ fn main() -> ExitCode {
                     .flat_map(|t| &t.points)
                     .filter(|p| p.outcome == PointOutcome::Reached)
                     .filter_map(|p| p.dwell_farthest_m),
+            );
+            dwell_deg.extend(
+                r.tours
+                    .iter()
+                    .flat_map(|t| &t.points)
+                    .filter(|p| p.outcome == PointOutcome::Reached)
+                    .filter_map(|p| p.dwell_heading_error_rad)
+                    .map(f64::to_degrees),
             );
         }
         if r.success {
@@ -239,14 +262,18 @@ fn main() -> ExitCode {
         median_p95_max(&mut dwell_m, 2),
         dwell_m.len()
     );
-    for (k, name) in ["path-angle rate", "turn rate", "acceleration"]
-        .iter()
-        .enumerate()
-    {
-        println!(
-            "chatter of the {name} (sign changes per second of flight): {}",
-            median_p95_max(&mut chatter[k], 2)
-        );
+    println!(
+        "quadrotor dwell, largest heading error (deg): {}",
+        median_p95_max(&mut dwell_deg, 1)
+    );
+    println!("chatter: sign changes per second of flight of each commanded rate (the airship's: its actuators' thrust, bank and attack rates)");
+    for (vehicle, rates) in &mut chatter {
+        for (k, name) in ["path-angle rate", "turn rate", "acceleration"]
+            .iter()
+            .enumerate()
+        {
+            println!("  {vehicle}, {name}: {}", median_p95_max(&mut rates[k], 2));
+        }
     }
     if a.monte_carlo > 0 {
         println!(

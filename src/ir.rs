@@ -337,6 +337,9 @@ pub struct Supervision {
     pub position_tolerance_m: f64,
     /// Temporal criterion threshold eps_min on e_ct = |T_k - T_c - h|.
     pub arrival_tolerance_s: f64,
+    /// Inspection accuracy: a hovering vehicle has acquired a point when it is this close
+    /// (and nearly still); separate from the re-planning criterion `position_tolerance_m`.
+    pub point_tolerance_m: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -368,6 +371,19 @@ pub struct Control {
     pub m_diag: Vec<f64>,
     /// Gain-schedule points (gamma, chi, V); empty means "choose along the trajectory".
     pub operating_points: Vec<OperatingPoint>,
+    /// The thesis's law as written, or the product's (smooth, with a wind estimate).
+    pub law: ControlLaw,
+}
+
+/// Which tracking law flies the mission (`control rclf { law ... }`, docs/control.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ControlLaw {
+    /// The thesis's min-norm law (4.23, 4.30) told the forecast wind: the reproduction mode.
+    Thesis,
+    /// The same law made continuous (no chatter between bounds) and told a wind estimate from
+    /// the measured air and ground velocities instead of the forecast.
+    #[default]
+    Product,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

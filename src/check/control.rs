@@ -6,7 +6,7 @@ use super::fields;
 use super::items::value;
 use super::schema;
 use super::values::{fmt_num, Reader, Sign};
-use crate::ir::{Control, OperatingPoint, VehicleKind};
+use crate::ir::{Control, ControlLaw, OperatingPoint, VehicleKind};
 use crate::syntax::ast::Statement;
 use crate::units::Dim;
 
@@ -20,12 +20,14 @@ pub fn default_control(kind: &VehicleKind) -> Control {
             r_scale: 1e4,
             m_diag: vec![0.1, 0.1, 0.1, 0.001, 1e5, 1e6, 1e-3, 1e-3, 1e-3],
             operating_points: Vec::new(),
+            law: ControlLaw::default(),
         },
         _ => Control {
             q_diag: vec![100.0, 100.0, 1e4, 10.0, 10.0, 10.0],
             r_scale: 1e4,
             m_diag: vec![0.1, 0.1, 0.1, 0.001, 1e5, 1e6],
             operating_points: Vec::new(),
+            law: ControlLaw::default(),
         },
     }
 }
@@ -69,6 +71,11 @@ pub fn control(
             continue;
         };
         match key {
+            "law" => match r.choice("law", atom, schema::CONTROL_LAWS) {
+                Some("thesis") => control.law = ControlLaw::Thesis,
+                Some(_) => control.law = ControlLaw::Product,
+                None => ok = false,
+            },
             "R_scale" => match r.signed(key, atom, Dim::NONE, Sign::Positive) {
                 Some(x) => control.r_scale = x,
                 None => ok = false,

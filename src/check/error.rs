@@ -331,6 +331,18 @@ pub enum CheckError {
         help: String,
     },
 
+    #[error("the limits ask more of quadrotor \"{vehicle}\" than its tilt gives: {demand}")]
+    #[diagnostic(code(mission::limits_beyond_vehicle), severity(Warning))]
+    LimitsBeyondVehicle {
+        vehicle: String,
+        demand: String,
+        #[label("{label}")]
+        span: Span,
+        label: String,
+        #[help]
+        help: String,
+    },
+
     #[error("gust \"{gust}\" reaches {wind_mps} m/s between {from_s} s and {to_s} s, not below the maximum speed {max_mps} m/s")]
     #[diagnostic(code(mission::gust_exceeds_speed), severity(Warning))]
     GustExceedsSpeed {

@@ -53,6 +53,7 @@ pub const DEFAULT_SUPERVISION: Supervision = Supervision {
     period_s: 2.0,
     position_tolerance_m: 1.5,
     arrival_tolerance_s: 3.0,
+    point_tolerance_m: 0.3,
 };
 pub const DEFAULT_PLANNER: Planner = Planner {
     trajectory: TrajectoryMethod::Optimal,
@@ -203,6 +204,7 @@ fn supervise(r: &mut Reader<'_>, stmt: &Statement) -> Supervision {
         let (dim, target) = match key {
             "period" => (Dim::TIME, &mut s.period_s),
             "position_tolerance" => (Dim::LENGTH, &mut s.position_tolerance_m),
+            "point_tolerance" => (Dim::LENGTH, &mut s.point_tolerance_m),
             _ => (Dim::TIME, &mut s.arrival_tolerance_s),
         };
         let Some(atom) = value(r, f, "supervise", "a quantity") else {

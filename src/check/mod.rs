@@ -6,6 +6,7 @@
 //! first problem: it returns every independent diagnostic it found, and the IR only when none
 //! of them is an error.
 
+mod capability;
 mod control;
 pub mod docs;
 mod environment;

@@ -23,7 +23,7 @@ pub fn finish(r: &mut Reader<'_>, parts: Parts) -> Option<Mission> {
     unique_names(r, &parts);
     check_wind_order(r, &parts.wind);
     let vehicle = parts.vehicle.clone().flatten();
-    let limits = parts.limits.flatten();
+    let mut limits = parts.limits.flatten();
     if let Some(limits) = &limits {
         accessibility(r, limits, &parts.limit_spans);
         within_limits(r, &parts, limits);
@@ -48,6 +48,19 @@ pub fn finish(r: &mut Reader<'_>, parts: Parts) -> Option<Mission> {
                     fmt_num(weight)
                 ),
             });
+        }
+    }
+    if let (
+        Some(Vehicle {
+            kind: VehicleKind::Quadrotor(q),
+            name,
+            ..
+        }),
+        Some(limits),
+    ) = (&vehicle, &mut limits)
+    {
+        if q.thrust_n.max >= q.mass_kg * G0 {
+            super::capability::quadrotor_limits(r, name, q, limits, &parts.limit_spans);
         }
     }
     clear_of_obstacles(r, &parts);

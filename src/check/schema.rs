@@ -66,13 +66,20 @@ pub const TRACK_ITEMS: &[&str] = &["initial", "line", "turn"];
 pub const INITIAL_KEYS: &[&str] = &["at", "path_angle", "heading", "speed"];
 pub const SEGMENT_KEYS: &[&str] = &["path_angle", "heading", "speed", "for"];
 
-pub const SUPERVISE_FIELDS: &[&str] = &["period", "position_tolerance", "arrival_tolerance"];
+pub const SUPERVISE_FIELDS: &[&str] = &[
+    "period",
+    "position_tolerance",
+    "arrival_tolerance",
+    "point_tolerance",
+];
 
 pub const PLANNER_FIELDS: &[&str] = &["trajectory", "intervals", "routing_time", "seed"];
 pub const TRAJECTORY_METHODS: &[&str] = &["optimal", "fast"];
 
 pub const CONTROL_KINDS: &[&str] = &["rclf"];
-pub const CONTROL_FIELDS: &[&str] = &["Q", "R_scale", "M", "operating_point"];
+pub const CONTROL_FIELDS: &[&str] = &["Q", "R_scale", "M", "operating_point", "law"];
+/// The values of `control rclf { law ... }`.
+pub const CONTROL_LAWS: &[&str] = &["thesis", "product"];
 pub const OPERATING_POINT_KEYS: &[&str] = &["path_angle", "heading", "speed"];
 
 /// Function-like values: `diag(...)`.
@@ -108,6 +115,7 @@ pub fn all_words() -> Vec<&'static str> {
         TRAJECTORY_METHODS,
         CONTROL_KINDS,
         CONTROL_FIELDS,
+        CONTROL_LAWS,
         OPERATING_POINT_KEYS,
         CALLS,
     ];

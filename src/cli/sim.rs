@@ -142,7 +142,11 @@ pub fn text_report(flight: &Flight) -> String {
             t.flown_s,
             t.periodic_updates,
             t.anticipated_updates,
-            if t.failed_updates > 0 { format!(" ({} re-plans failed)", t.failed_updates) } else { String::new() },
+            match (t.failed_updates, t.safety_stops) {
+                (0, _) => String::new(),
+                (n, 0) => format!(" ({n} re-plans failed)"),
+                (n, s) => format!(" ({n} re-plans failed; stopped {s} times to plan from the hover)"),
+            },
             if t.back_at_base { "" } else { "; NOT back at the base" },
         );
         for p in &t.points {
@@ -151,8 +155,15 @@ pub fn text_report(flight: &Flight) -> String {
                 PointOutcome::Overshot => "overshot (handed to the next point)",
                 PointOutcome::Missed => "MISSED",
             };
+            let dwell = match (p.dwell_farthest_m, p.dwell_heading_error_rad) {
+                (Some(d), Some(h)) => {
+                    format!("; dwell within {d:.2} m, {:.1} deg", h.to_degrees())
+                }
+                (Some(d), None) => format!("; dwell within {d:.2} m"),
+                _ => String::new(),
+            };
             out += &format!(
-                "  {:<20} {what} at {:.1} s ({:.2} m)\n",
+                "  {:<20} {what} at {:.1} s ({:.2} m){dwell}\n",
                 p.name, p.at_s, p.distance_m
             );
         }

@@ -52,6 +52,21 @@ const MIN_TILT_COSINE: f64 = 0.5;
 /// the thrust direction upward whatever the commanded descent.
 const MIN_VERTICAL_FORCE_FRACTION: f64 = 0.1;
 
+/// The yaw loop: a cascade of a bounded rate command and a rate loop with the torque bound,
+/// `r_d = sat_{M2/k_e}(-k_e e)`, `u = sat_M2(k_v (r_d - r))`, with `k_v` and `k_e = k_p / k_v`
+/// of `law` (`k_p`, `k_v`, `M2` as in [`NestedSaturation`]). Locally `u = -k_p e - k_v r`, the
+/// nested saturation's double pole; but a large error turns the vehicle at `M2 / k_e` (37 deg/s
+/// for a typical vehicle's yaw authority), where the nested saturation's inner level holds it
+/// at `M1 / k_v` (under 4 deg/s: a 90 degree yaw took half a minute). A rate of `M2 / k_e`
+/// stops within `(M2 / k_e)^2 / (2 M2) = M2 / (2 k_e^2)`, half the linear zone `M2 / k_e^2`,
+/// so the vehicle does not overshoot into a reversal (`docs/control.md`).
+fn yaw_cascade(law: &NestedSaturation, error: f64, rate: f64) -> f64 {
+    let k_e = law.error_gain / law.rate_gain;
+    let m2 = law.outer_level;
+    let rate_d = (-k_e * error).clamp(-m2 / k_e, m2 / k_e);
+    (law.rate_gain * (rate_d - rate)).clamp(-m2, m2)
+}
+
 /// Bandwidths and limits of the autopilot (defaults: [`AutopilotOptions::default`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AutopilotOptions {
@@ -82,7 +97,7 @@ impl Default for AutopilotOptions {
             vertical_bandwidth_radps: 1.0,
             attitude_bandwidth_radps: 8.0,
             yaw_bandwidth_radps: 2.0,
-            tilt_max_rad: 30f64.to_radians(),
+            tilt_max_rad: crate::model::quadrotor::TILT_MAX_DEG.to_radians(),
             level_ratio: 2.5,
             attitude_reserve: 0.4,
         }
@@ -294,7 +309,7 @@ impl QuadrotorAutopilot {
         let tau = Vector3::new(
             j.x * self.roll.eval1(wrap(phi - roll_d), x[9]),
             j.y * self.pitch.eval1(wrap(theta - pitch_d), x[10]),
-            j.z * self.yaw.eval1(wrap(psi - reference.yaw_rad), x[11]),
+            j.z * yaw_cascade(&self.yaw, wrap(psi - reference.yaw_rad), x[11]),
         );
         let requested_wrench = Vector4::new(thrust, tau.x, tau.y, tau.z);
         AutopilotCommand {

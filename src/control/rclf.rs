@@ -219,7 +219,38 @@ pub struct KinematicRclf {
     pub limits: RateLimits,
     pub envelope: Envelope,
     pub frame: ErrorFrame,
+    pub step: MinNormStep,
 }
+
+/// How the law turns `psi0` and `psi1` into the correction `v` (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MinNormStep {
+    /// The thesis's pointwise min-norm step (4.23) with the worst-case wind term
+    /// `w_max |g_p|`: discontinuous where `g_p` or `psi1` vanishes, so in steady flight the
+    /// commanded rates flip between their bounds from one control period to the next (the
+    /// thesis-reproduction mode, `control rclf { law thesis }`).
+    Thesis,
+    /// The product's default: the same step made continuous (`docs/control.md`, "Smooth
+    /// commands"). The worst-case wind term gets a boundary layer (Slotine & Li, *Applied
+    /// Nonlinear Control*, 1991, 7.2: `sign` replaced by a saturation of width `Phi`),
+    /// `w_max |g_p| min(1, |g_p| / Phi)` with `Phi` the gradient of a
+    /// [`BOUNDARY_LAYER_M`] position error, so that near the reference psi0 is quadratic in
+    /// the error and the step linear in it; and the min-norm step is taken on the controls
+    /// scaled by their bounds, `g^ = psi1 * u_max` (per component),
+    /// `w^ = -g^ min(psi0 / |g^|, 1) / |g^|`, `v = u_max * w^`: the min-norm step in that
+    /// metric where it is within the bounds, cut to the unit ball (keeping its direction)
+    /// where it is not, instead of clamped per component.
+    #[default]
+    Smooth,
+}
+
+/// Width of the smooth law's boundary layer, as a position error, m: inside it the law no
+/// longer asks for the worst-case wind's full correction, so the error is held to about this
+/// size (a tenth of the default inspection accuracy) instead of being chattered to zero.
+/// Inside it the correction grows linearly with the error. On the generated missions of
+/// `bench/flights.sh` (seeds 1300000-1300059) 0.3 m flew two missions fewer to success and
+/// lowered the chatter figure by a third: what remains is not the layer's (docs/control.md).
+pub const BOUNDARY_LAYER_M: f64 = 0.03;
 
 /// The frame the position error is measured in by L.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -278,14 +309,44 @@ impl KinematicRclf {
         let v_air = Vector3::new(cc * cg, sc * cg, sg) * x[5];
         let phi_v: f64 = (0..6).map(|i| self.m_diag[i] * e[i] * e[i]).sum();
         // Thesis (4.23) with psi0, psi1 of (4.30) extended to a moving reference (module doc).
-        let psi0 = g_p.dot(&(v_air + known_wind_mps - reference.ground_velocity_mps))
-            + self.wind_bound_mps * g_p.norm()
-            + phi_v;
-        let norm2 = g_u.norm_squared();
-        let v = if psi0 > 0.0 && norm2 > f64::MIN_POSITIVE {
-            g_u * (-psi0 / norm2)
-        } else {
+        let robust = match self.step {
+            MinNormStep::Thesis => self.wind_bound_mps * g_p.norm(),
+            MinNormStep::Smooth => {
+                // Phi: |g_p| of a BOUNDARY_LAYER_M error along the stiffest position axis.
+                let p = &point.p;
+                let phi = BOUNDARY_LAYER_M * p[(0, 0)].max(p[(1, 1)]).max(p[(2, 2)]);
+                let g = g_p.norm();
+                self.wind_bound_mps * g * if g < phi { g / phi } else { 1.0 }
+            }
+        };
+        let psi0 =
+            g_p.dot(&(v_air + known_wind_mps - reference.ground_velocity_mps)) + robust + phi_v;
+        let v = if psi0 <= 0.0 {
             Vector3::zeros()
+        } else {
+            match self.step {
+                MinNormStep::Thesis => {
+                    let norm2 = g_u.norm_squared();
+                    if norm2 > f64::MIN_POSITIVE {
+                        g_u * (-psi0 / norm2)
+                    } else {
+                        Vector3::zeros()
+                    }
+                }
+                MinNormStep::Smooth => {
+                    // The min-norm step in the bound-scaled controls, cut to the unit ball.
+                    let scale = Vector3::from(u_max(&self.limits));
+                    let g = g_u.component_mul(&scale);
+                    let norm2 = g.norm_squared();
+                    if norm2 > f64::MIN_POSITIVE {
+                        let norm = norm2.sqrt();
+                        let w = g * (-(psi0 / norm).min(1.0) / norm);
+                        w.component_mul(&scale)
+                    } else {
+                        Vector3::zeros()
+                    }
+                }
+            }
         };
         let u = reference.rates + SVector::<f64, 3>::new(v.x, v.y, v.z);
         let l = &self.limits;

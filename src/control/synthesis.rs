@@ -5,10 +5,10 @@
 use super::airship::AirshipRclf;
 use super::rclf::{
     choose_operating_points, kinematic_schedule, r_weights, Envelope, ErrorFrame, KinematicRclf,
-    ScheduleMetric, SynthesisError,
+    MinNormStep, ScheduleMetric, SynthesisError,
 };
 use super::riccati::solve_care;
-use crate::ir::{Mission, VehicleKind};
+use crate::ir::{ControlLaw, Mission, VehicleKind};
 use crate::model::airship::{AeroParams, Airship};
 use crate::model::kinematic::RateLimits;
 use crate::model::{Linearize, WindSample};
@@ -93,6 +93,10 @@ pub fn kinematic_law(
         limits,
         envelope: Envelope::from_limits(&mission.limits),
         frame: ErrorFrame::default(),
+        step: match control.law {
+            ControlLaw::Thesis => MinNormStep::Thesis,
+            ControlLaw::Product => MinNormStep::Smooth,
+        },
     })
 }
 

@@ -97,6 +97,23 @@ pub const DRAG_TO_THRUST_M: f64 = 1.5e-9 / 6.11e-8;
 /// degrees into the wind to hold station, a realistic figure.
 pub const ROTOR_DRAG_PER_KG: f64 = 0.3;
 
+/// The largest tilt of the thrust axis from the vertical the autopilot commands, degrees
+/// (`control::autopilot::AutopilotOptions::default`, docs/control.md "Gains and levels").
+pub const TILT_MAX_DEG: f64 = 30.0;
+
+/// Of the horizontal specific force at full tilt, `g tan(TILT_MAX_DEG)`, the share a reference
+/// may ask for in steady flight (its turn, its acceleration and the drag at its airspeed); the
+/// rest is left to the position loops' corrections. Our choice: a quadrotor asked for more
+/// than its tilt gives lags its reference in every turn, and the supervisor's re-plans from
+/// the lagging vehicle aim it at the structure (issue 19).
+pub const REFERENCE_SHARE: f64 = 0.7;
+
+/// The horizontal acceleration a reference may ask of a quadrotor, m/s^2:
+/// `REFERENCE_SHARE g tan(TILT_MAX_DEG)` (3.96 m/s^2).
+pub fn reference_acceleration_mps2() -> f64 {
+    REFERENCE_SHARE * crate::model::G0 * TILT_MAX_DEG.to_radians().tan()
+}
+
 /// Default linear drag along the thrust axis per kilogram, `d_v / m` (1/s): smaller than in the
 /// rotor plane (\[FFS18\] identify it as nearly zero); an assumed value that keeps a vertical wind
 /// from being entirely invisible to the body.

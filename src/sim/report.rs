@@ -30,6 +30,8 @@ pub struct PointReport {
     pub distance_m: f64,
     /// Farthest distance from the point while dwelling, m (`None` without a dwell).
     pub dwell_farthest_m: Option<f64>,
+    /// Largest heading error while hovering on the point, rad (`None` without a hover).
+    pub dwell_heading_error_rad: Option<f64>,
 }
 
 impl PointReport {
@@ -59,6 +61,9 @@ pub struct TourReport {
     pub anticipated_updates: usize,
     /// Spatial updates whose re-plan found no leg (the previous reference was kept).
     pub failed_updates: usize,
+    /// Times a hovering vehicle stopped where it was, off its reference with no safe one from
+    /// there, and planned again from the hover.
+    pub safety_stops: usize,
     pub max_position_error_m: f64,
 }
 
@@ -145,11 +150,14 @@ impl Report {
                 t.max_position_error_m,
                 t.endurance_margin_s.unwrap_or(0.0),
             ]);
-            numbers.extend(
-                t.points
-                    .iter()
-                    .flat_map(|p| [p.at_s, p.distance_m, p.dwell_farthest_m.unwrap_or(0.0)]),
-            );
+            numbers.extend(t.points.iter().flat_map(|p| {
+                [
+                    p.at_s,
+                    p.distance_m,
+                    p.dwell_farthest_m.unwrap_or(0.0),
+                    p.dwell_heading_error_rad.unwrap_or(0.0),
+                ]
+            }));
         }
         numbers.iter().all(|x| x.is_finite())
     }

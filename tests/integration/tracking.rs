@@ -292,6 +292,50 @@ fn curved_form_scenario() {
     }
 }
 
+/// The two scenarios flown by the product's law (`law product`: the smooth step; the wind the
+/// law is told is the forecast here, as in the thesis's runs, since the wind estimate belongs
+/// to the flight, `sim::flight`). Printed beside the thesis mode's figures (docs/control.md);
+/// the bounds are the measured figures with a margin, at one control step (0.05 s, the sim's).
+#[test]
+fn both_scenarios_in_the_product_mode() {
+    let mut line = mission(include_str!("../../missions/tracking-line.mission"));
+    line.control.law = missionc::ir::ControlLaw::Product;
+    let f = fly(&line, 0.05);
+    assert_within_limits(&f);
+    let (before, gusts) = (
+        relative_errors(&f, 200.0, 400.0),
+        relative_errors(&f, 400.0, 1200.0),
+    );
+    eprintln!(
+        "line-form, product law, 0.05 s: 200-400 s {}; 400-1200 s (gusts) {}",
+        percent(before),
+        percent(gusts)
+    );
+    // Measured 0.00 / 0.60-0.81 %, as the thesis mode's: 1 % as for that mode.
+    assert!(before.iter().all(|e| *e < 0.005), "{}", percent(before));
+    assert!(gusts.iter().all(|e| *e < 0.01), "{}", percent(gusts));
+    let mut curved = mission(include_str!("../../missions/tracking-curved.mission"));
+    curved.control.law = missionc::ir::ControlLaw::Product;
+    let f = fly(&curved, 0.05);
+    assert_within_limits(&f);
+    let (turn, g2) = (
+        relative_errors(&f, 100.0, 600.0),
+        relative_errors(&f, 700.0, 1200.0),
+    );
+    eprintln!(
+        "curved-form, product law, 0.05 s: 100-600 s (G1) {}; 700-1200 s (G2) {}",
+        percent(turn),
+        percent(g2)
+    );
+    // Measured 0.31, 0.48, 1.51 % and 2.18, 0.72, 0.14 %, as the thesis mode's: its bounds.
+    assert!(turn.iter().all(|e| *e < 0.02), "{}", percent(turn));
+    assert!(
+        g2[0] < 0.025 && g2[1] < 0.02 && g2[2] < 0.02,
+        "{}",
+        percent(g2)
+    );
+}
+
 /// The four segments of thesis 4.5.1 through the way-configurations of Table 4.4 (the
 /// waypoints of `missions/airship.mission`): between two configurations with the same heading a
 /// straight line, otherwise one circular arc turning the heading (the thesis's left climbing

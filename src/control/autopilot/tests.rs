@@ -491,7 +491,8 @@ fn fed_by_the_kinematic_rclf_law_it_follows_the_virtual_vehicle() {
     // (thesis 4.24), started 3 m off the line, is flown by the RCLF law (thesis 4.30) in the
     // forecast wind; its state and rates are the autopilot's reference.
     use crate::control::rclf::{
-        kinematic_schedule, Envelope, ErrorFrame, KinematicRclf, Reference, ScheduleMetric,
+        kinematic_schedule, Envelope, ErrorFrame, KinematicRclf, MinNormStep, Reference,
+        ScheduleMetric,
     };
     use crate::model::kinematic::{Kinematic, RateLimits};
     let mission = crate::check_source(include_str!("../../../missions/viaduct-pier.mission"))
@@ -525,6 +526,7 @@ fn fed_by_the_kinematic_rclf_law_it_follows_the_virtual_vehicle() {
         limits,
         envelope,
         frame: ErrorFrame::default(),
+        step: MinNormStep::default(),
     };
     let line = |t: f64| {
         let p = p0 + ground * (t - t0);
@@ -651,4 +653,47 @@ fn the_kinematic_reference_has_consistent_velocity_and_acceleration() {
     assert!((q.velocity_mps - expected).amax() < 1e-15);
     assert!((q.acceleration_mps2 - r.acceleration_mps2).amax() < 1e-15);
     assert!((q.with_yaw(0.7).yaw_rad - 0.7).abs() < 1e-15);
+}
+
+/// The yaw cascade (`yaw_cascade`): a 179 degree yaw from hover turns at up to the rate
+/// command's bound `M2 / k_e` and never faster (the rate loop closes on it), and settles
+/// within 2 degrees without overshooting more than that, within the time of the turn at that
+/// rate plus 3 s (five time constants of the linear loop's double pole at 2 rad/s).
+#[test]
+fn a_large_yaw_turns_at_the_cascade_rate_and_settles_without_overshoot() {
+    let model = pier_quad();
+    let ap = QuadrotorAutopilot::with_defaults(&model).expect("builds");
+    let yaw = ap.loops()[4];
+    let k_e = yaw.error_gain / yaw.rate_gain;
+    let rate_max = yaw.outer_level / k_e;
+    let p = Vector3::new(0.0, 0.0, 10.0);
+    let target = 179f64.to_radians();
+    let mut x = Quadrotor::hover_state(p, 0.0);
+    let reference = QuadReference::hover(p, target);
+    let h = 0.005;
+    let (mut fastest, mut overshoot, mut settled_at) = (0.0f64, 0.0f64, None);
+    for k in 0..4000 {
+        let u = ap.control(&x, &reference);
+        let f = |y: &SVector<f64, 12>| model.derivative(y, &u, &WindSample::calm());
+        let k1 = f(&x);
+        let k2 = f(&(x + k1 * (h / 2.0)));
+        let k3 = f(&(x + k2 * (h / 2.0)));
+        let k4 = f(&(x + k3 * h));
+        x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        fastest = fastest.max(x[11].abs());
+        overshoot = overshoot.max(x[8] - target);
+        let t = (k + 1) as f64 * h;
+        match settled_at {
+            None if (x[8] - target).abs() < 2f64.to_radians() => settled_at = Some(t),
+            Some(_) if (x[8] - target).abs() >= 2f64.to_radians() => settled_at = None,
+            _ => {}
+        }
+    }
+    // Beyond the linear zone `M2 / k_e^2` the rate command is at its bound and the rate loop
+    // (first order at k_v = 4 /s) closes on it: within 10 %, and never above it (0.1 %: RK4).
+    assert!(fastest > 0.9 * rate_max, "{fastest} vs {rate_max}");
+    assert!(fastest < 1.001 * rate_max, "{fastest} vs {rate_max}");
+    assert!(overshoot < 2f64.to_radians(), "overshoot {overshoot}");
+    let settled = settled_at.expect("settles");
+    assert!(settled < target / rate_max + 3.0, "settled at {settled} s");
 }

@@ -42,6 +42,7 @@ fn law(points: &[(f64, f64, f64)], q33: f64) -> KinematicRclf {
         limits: table_4_1(),
         envelope: TABLE_4_1_ENVELOPE,
         frame: ErrorFrame::default(),
+        step: MinNormStep::Thesis,
     }
 }
 
@@ -129,6 +130,7 @@ fn psi1_zero_is_handled_without_division() {
         wind_bound_mps: 1.0,
         envelope: TABLE_4_1_ENVELOPE,
         frame: ErrorFrame::default(),
+        step: MinNormStep::Thesis,
         limits: table_4_1(),
     };
     let reference = line_reference(10.0, 0.0, 0.0, 10.0);
@@ -286,4 +288,76 @@ fn a_planar_schedule_solves_the_planar_riccati_equation() {
         res.abs().max() < 1e-9 * (a.transpose() * p4).abs().max(),
         "{res}"
     );
+}
+
+/// The smooth step (`MinNormStep::Smooth`) against the thesis's: near the reference, where
+/// `psi1` is small and its direction changes from one control period to the next, the thesis's
+/// step flips a rate between its bounds for an error change of a millimetre; the smooth step's
+/// change is of the same order as the error's (continuity). Where the min-norm step asks for
+/// little it is the min-norm step, and it never asks for more than the bounds in
+/// the scaled norm.
+#[test]
+fn the_smooth_step_is_continuous_and_bounded_and_min_norm_where_it_asks_little() {
+    let thesis = law(&[(0.0, 0.0, 10.0)], 1e4);
+    let smooth = KinematicRclf {
+        step: MinNormStep::Smooth,
+        ..thesis.clone()
+    };
+    let r = line_reference(0.0, 0.0, 0.0, 10.0);
+    let calm = Vector3::zeros();
+    let at = |l: &KinematicRclf, dy: f64| {
+        let x = SVector::<f64, 6>::new(0.0, dy, 0.0, 0.0, 0.0, 10.0);
+        l.control(&x, &r, &calm).expect("one point").control
+    };
+    // A millimetre either side of the track: the thesis's turn rate jumps by
+    // 2 w_max |g_p| / |g_u| (0.25 rad/s, 72 % of its bound) whatever the error's size.
+    let (a, b) = (at(&thesis, 1e-3), at(&thesis, -1e-3));
+    assert!(
+        (a[1] - b[1]).abs() > 0.5 * table_4_1().turn_rate_radps.1,
+        "{a:?} {b:?}"
+    );
+    // The smooth step's correction vanishes with the error (2e-5 rad/s here): continuous.
+    let (a, b) = (at(&smooth, 1e-3), at(&smooth, -1e-3));
+    assert!(
+        (a[1] - b[1]).abs() < 0.01 * table_4_1().turn_rate_radps.1,
+        "{a:?} {b:?}"
+    );
+    // Scaled by the bounds, the smooth step's correction is at most 1 (before the clamp), on a
+    // sweep of cross-track errors from a millimetre to 100 m.
+    let u_max = [10f64.to_radians(), 20f64.to_radians(), 1.25];
+    for k in 0..50 {
+        let dy = 1e-3 * 10f64.powf(k as f64 / 10.0);
+        let u = at(&smooth, dy);
+        let scaled: f64 = (0..3)
+            .map(|i| (u[i] / u_max[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(scaled <= 1.0 + 1e-9, "dy {dy}: {u:?}");
+    }
+    // A small speed error (M weighs it by 1e6, so psi0 = phi_v is small only for a small
+    // error): where the min-norm step asks for under half the bound, the smooth one is the
+    // same step (a single control: the bound-scaled metric changes nothing), up to rounding
+    // (no wind bound: the boundary layer changes psi0, this compares the steps at one psi0).
+    let (thesis, smooth) = (
+        KinematicRclf {
+            wind_bound_mps: 0.0,
+            ..thesis
+        },
+        KinematicRclf {
+            wind_bound_mps: 0.0,
+            ..smooth
+        },
+    );
+    let (m, s) = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6]
+        .iter()
+        .map(|dv| {
+            let x = SVector::<f64, 6>::new(0.0, 0.0, 0.0, 0.0, 0.0, 10.0 + dv);
+            (
+                thesis.control(&x, &r, &calm).unwrap().control,
+                smooth.control(&x, &r, &calm).unwrap().control,
+            )
+        })
+        .find(|(m, _)| m[2] != 0.0 && m[2].abs() < 0.5 * 1.25)
+        .expect("a speed error the min-norm step corrects below the bound");
+    assert!((s[2] - m[2]).abs() <= 1e-12 * m[2].abs(), "{m:?} {s:?}");
 }

@@ -32,7 +32,7 @@ use super::report::{PointOutcome, PointReport, Record, RecordSample, Replan, Rep
 use crate::control::autopilot::{AutopilotError, QuadrotorAutopilot};
 use crate::control::rclf::{KinematicRclf, SynthesisError};
 use crate::control::synthesis;
-use crate::ir::{Configuration, Mission, Obstacles, Task, VehicleKind};
+use crate::ir::{Configuration, ControlLaw, Mission, Obstacles, Task, VehicleKind};
 use crate::model::airship::TrimError;
 use crate::model::kinematic::{Kinematic, RateLimits};
 use crate::model::quadrotor::Quadrotor;
@@ -47,12 +47,20 @@ use nalgebra::Vector3;
 /// come back after a gust of a few minutes.
 pub const GIVE_UP_AFTER_S: f64 = 300.0;
 
+/// Time constant of the product law's wind estimate, s: a gust's rise (seconds to a minute)
+/// passes, the turbulence of a control period does not.
+pub const WIND_ESTIMATE_S: f64 = 1.0;
+
 /// Interval of the record, s.
 pub const RECORD_PERIOD_S: f64 = 0.5;
 
-/// A quadrotor's inspection hover that strays farther than this many position tolerances from
-/// the point has not inspected it.
+/// A quadrotor's inspection hover that strays farther than this many point tolerances (the
+/// inspection accuracy) from the point has not inspected it.
 pub const DWELL_DRIFT_TOLERANCES: f64 = 2.0;
+
+/// A hovering vehicle within this many position tolerances of a point it acquires, off its
+/// reference, flies to the point by its position hold (when the straight line is clear).
+pub const APPROACH_TOLERANCES: f64 = 3.0;
 
 /// A point counts as overshot when its gate is crossed within this many position tolerances.
 pub const CAPTURE_TOLERANCES: f64 = 4.0;
@@ -104,6 +112,7 @@ pub fn fly(mission: &Mission, plan: &Plan, truth: &WindField) -> Result<Flight, 
         record: Record::default(),
         errors: Errors::default(),
         chatter: Chatter::new(&mission.limits),
+        estimate: None,
         min_clearance_m: None,
         next_record_s: 0.0,
     };
@@ -326,6 +335,9 @@ struct Context<'a> {
     record: Record,
     errors: Errors,
     chatter: Chatter,
+    /// The product law's wind estimate (`None` until the first control instant of a flight
+    /// or tour, and always with the thesis's law).
+    estimate: Option<Vector3<f64>>,
     min_clearance_m: Option<f64>,
     next_record_s: f64,
 }
@@ -378,6 +390,24 @@ impl Context<'_> {
         }
     }
 
+    /// The wind the law is told at the control instant `t` at `p`, one period `dt` after the
+    /// last: the thesis's law the forecast; the product's law an estimate of the wind at the
+    /// vehicle, the measured one (ground velocity minus air velocity) through a first-order
+    /// filter of time constant [`WIND_ESTIMATE_S`], from the forecast at the start.
+    fn known(&mut self, t: f64, p: &Vector3<f64>, dt: f64) -> Vector3<f64> {
+        let forecast = self.forecast.forecast(t, p);
+        if self.mission.control.law == ControlLaw::Thesis {
+            return forecast;
+        }
+        let measured = self.truth.truth(t, p);
+        let w = match self.estimate {
+            None => forecast,
+            Some(w) => w + (measured - w) * (dt / WIND_ESTIMATE_S).min(1.0),
+        };
+        self.estimate = Some(w);
+        w
+    }
+
     fn measure(&self, v: &Vehicle, t: f64) -> Measured {
         let p = v.position();
         v.measure(self.truth.truth(t, &p), self.mission.limits.speed_mps.min)
@@ -422,6 +452,19 @@ impl Context<'_> {
     }
 }
 
+/// Whether the straight line from `a` to `b` keeps the obstacles' clearance (checked every
+/// [`LINE_CHECK_M`]).
+fn line_clear(obstacles: &Obstacles, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+    let n = ((b - a).norm() / LINE_CHECK_M).ceil().max(1.0) as usize;
+    (0..=n).all(|k| {
+        let p = a + (b - a) * (k as f64 / n as f64);
+        clearance(obstacles, &p).is_none_or(|d| d >= obstacles.clearance_m)
+    })
+}
+
+/// Step of [`line_clear`]'s check, m.
+const LINE_CHECK_M: f64 = 0.1;
+
 fn clearance(obstacles: &Obstacles, p: &Vector3<f64>) -> Option<f64> {
     obstacles
         .items
@@ -452,7 +495,7 @@ fn fly_track(
             dwelling: false,
         })?;
         if k < steps {
-            let known = ctx.forecast.forecast(t, &measured.position_m);
+            let known = ctx.known(t, &measured.position_m, dt);
             let h = dt.min(end - t);
             v.step(t, h, &Command::Track(r), known, ctx.truth);
         }
@@ -563,12 +606,32 @@ fn loiter(mission: &Mission, c: &Configuration, w: Vector3<f64>, duration_s: f64
     Trajectory { samples }
 }
 
+/// What the reference jumped by at an update at `t`.
+fn replan_jump(
+    kind: UpdateKind,
+    t: f64,
+    before: &crate::control::rclf::Reference,
+    after: &crate::control::rclf::Reference,
+) -> Replan {
+    let d = after.state - before.state;
+    Replan {
+        t_s: t,
+        kind,
+        position_jump_m: d.fixed_rows::<3>(0).norm(),
+        path_angle_jump_rad: d[3].abs(),
+        heading_jump_rad: crate::control::rclf::wrap_angle(d[4]).abs(),
+        speed_jump_mps: d[5].abs(),
+    }
+}
+
 /// Per-tour counters.
 #[derive(Default)]
 struct TourCount {
     periodic: usize,
     anticipated: usize,
     failed: usize,
+    /// Stops of a hovering vehicle left with no safe reference.
+    stops: usize,
     max_error_m: f64,
 }
 
@@ -583,8 +646,11 @@ fn fly_tour(
     let mission = ctx.mission;
     let base = plan.nodes[tour.nodes[0]].config;
     let mut v = ctx.vehicle(law, &base, start_s)?;
+    ctx.estimate = None;
     let dt = v.control_period_s();
     let tol = mission.supervision.position_tolerance_m;
+    // The inspection accuracy, never looser than the re-planning criterion that hands over.
+    let point_tol = mission.supervision.point_tolerance_m.min(tol);
     let mut t = start_s;
     let mut count = TourCount::default();
     let mut points = Vec::new();
@@ -660,12 +726,32 @@ fn fly_tour(
             }
         };
         let mut previous_gate: Option<f64> = None;
+        let acquires = hovers && target_node.role == NodeRole::Inspect;
         let outcome = loop {
             let measured = ctx.measure(&v, t);
             let offset = measured.position_m - target.position_m;
             let distance = offset.norm();
             let gate = offset.dot(&ground_dir);
-            if distance <= tol {
+            // A hovering vehicle at an inspection point flies its reference to the end (it
+            // stops there) before it acquires the point: no jump from a moving reference to a
+            // hold while it still approaches.
+            if distance <= tol && (!acquires || t + 1e-9 >= reference.end_s()) {
+                break (PointOutcome::Reached, distance);
+            }
+            // Near a point it acquires, off its reference or at its end, a hovering vehicle
+            // flies to the point by its position hold (a straight line at the hold's approach
+            // speed) when that line keeps the clearance, instead of a re-plan: from a slow
+            // vehicle near the point the kinematic generator's fastest way is a loop out and
+            // back at full speed.
+            if acquires
+                && distance <= APPROACH_TOLERANCES * tol
+                && (t + 1e-9 >= reference.end_s() || {
+                    let r = reference.at(t);
+                    let rp = Vector3::new(r.state[0], r.state[1], r.state[2]);
+                    (measured.position_m - rp).norm() > tol
+                })
+                && line_clear(&mission.obstacles, &measured.position_m, &target.position_m)
+            {
                 break (PointOutcome::Reached, distance);
             }
             // A vehicle that stops at the point is not flying through it: it comes back.
@@ -698,9 +784,15 @@ fn fly_tour(
             } else {
                 target
             };
-            let due = supervisor.due(t, (measured.position_m - rp).norm(), || {
-                remaining_s(mission, &measured.config, &goal, w)
-            });
+            // Within the tolerance of a point it acquires, the vehicle is on its final approach:
+            // it flies the reference to its end without updates (the thesis counts it reached).
+            let due = if acquires && distance <= tol {
+                None
+            } else {
+                supervisor.due(t, (measured.position_m - rp).norm(), || {
+                    remaining_s(mission, &measured.config, &goal, w)
+                })
+            };
             let r = if let Some(kind) = due {
                 ctx.record.updates.push((t, kind));
                 match kind {
@@ -721,16 +813,46 @@ fn fly_tour(
                             wind: PlanningWind::Constant(w),
                         };
                         v.reset_virtual(&measured.config);
-                        let after = reference.at(t);
-                        let d = after.state - before.state;
-                        ctx.record.replans.push(Replan {
-                            t_s: t,
-                            kind,
-                            position_jump_m: d.fixed_rows::<3>(0).norm(),
-                            path_angle_jump_rad: d[3].abs(),
-                            heading_jump_rad: crate::control::rclf::wrap_angle(d[4]).abs(),
-                            speed_jump_mps: d[5].abs(),
-                        });
+                        ctx.record
+                            .replans
+                            .push(replan_jump(kind, t, &before, &reference.at(t)));
+                    }
+                    None if hovers && kind == UpdateKind::Spatial => {
+                        // Off its reference with no safe one from where it flies: the
+                        // quadrotor stops where it is, then plans from the hover (the one
+                        // trajectory a hovering vehicle always has: none closer to the
+                        // obstacles than it already is).
+                        count.failed += 1;
+                        count.stops += 1;
+                        hover::stop(ctx, &mut v, k, &mut t, measured.position_m)?;
+                        let m = ctx.measure(&v, t);
+                        let w = ctx.truth.truth(t, &m.position_m);
+                        let from = crate::plan::hover::hover_config(
+                            &mission.limits,
+                            &w,
+                            m.position_m,
+                            v.yaw_rad(),
+                        );
+                        let before = reference.at(t);
+                        match replan(mission, &from, &goal, w) {
+                            Some(trajectory) => {
+                                supervisor.restart(t, trajectory.duration_s());
+                                reference = PathReference {
+                                    trajectory,
+                                    origin_s: t,
+                                    wind: PlanningWind::Constant(w),
+                                };
+                                v.reset_virtual(&from);
+                                ctx.record.replans.push(replan_jump(
+                                    kind,
+                                    t,
+                                    &before,
+                                    &reference.at(t),
+                                ));
+                            }
+                            None => supervisor.restart(t, (reference.end_s() - t).max(0.0)),
+                        }
+                        continue;
                     }
                     None => {
                         if kind == UpdateKind::Spatial {
@@ -754,7 +876,7 @@ fn fly_tour(
             })?;
             let e = (measured.position_m - Vector3::new(r.state[0], r.state[1], r.state[2])).norm();
             count.max_error_m = count.max_error_m.max(e);
-            let known = ctx.forecast.forecast(t, &measured.position_m);
+            let known = ctx.known(t, &measured.position_m, dt);
             v.step(t, dt, &Command::Track(r), known, ctx.truth);
             t += dt;
         };
@@ -766,6 +888,7 @@ fn fly_tour(
             at_s: t,
             distance_m: outcome.1,
             dwell_farthest_m: None,
+            dwell_heading_error_rad: None,
         });
         // The yaw to the point's heading of a vehicle that stops there (`plan::hover`).
         if hovers && outcome.0 == PointOutcome::Reached && leg.arrival_yaw_s > 0.0 {
@@ -783,8 +906,34 @@ fn fly_tour(
             let measured = ctx.measure(&v, t);
             v.reset_virtual(&measured.config);
         }
-        // Dwell, when the point was reached.
-        if outcome.0 == PointOutcome::Reached && target_node.dwell_s > 0.0 {
+        // A hovering vehicle acquires an inspection point: it holds the point until it is at it
+        // (within the inspection accuracy, facing the point's heading) and still.
+        if acquires && outcome.0 == PointOutcome::Reached {
+            let acquired = hover::acquire(
+                ctx,
+                &mut v,
+                k,
+                &mut t,
+                target.position_m,
+                target.heading_rad,
+                point_tol,
+            )?;
+            let m = ctx.measure(&v, t);
+            if let Some(p) = points.last_mut() {
+                p.at_s = t;
+                p.distance_m = (m.position_m - target.position_m).norm();
+                if !acquired {
+                    p.outcome = PointOutcome::Missed;
+                    on_point = false;
+                }
+            }
+            v.reset_virtual(&m.config);
+        }
+        // Dwell, when the point was reached (and, hovering, acquired).
+        let reached = points
+            .last()
+            .is_some_and(|p| p.outcome == PointOutcome::Reached);
+        if reached && target_node.dwell_s > 0.0 {
             let until = t + target_node.dwell_s;
             let measured = ctx.measure(&v, t);
             let w = ctx.truth.truth(t, &measured.position_m);
@@ -795,9 +944,10 @@ fn fly_tour(
             };
             v.reset_virtual(&measured.config);
             let mut farthest = 0.0f64;
+            let mut heading_error = None;
             if hovers {
                 let heading = (target.heading_rad, target.heading_rad);
-                farthest = hover::hold(
+                let held = hover::hold(
                     ctx,
                     &mut v,
                     k,
@@ -806,6 +956,8 @@ fn fly_tour(
                     heading,
                     target_node.dwell_s,
                 )?;
+                farthest = held.farthest_m;
+                heading_error = Some(held.heading_error_rad);
             }
             while !hovers && t < until - 1e-9 {
                 let measured = ctx.measure(&v, t);
@@ -820,7 +972,7 @@ fn fly_tour(
                     control: [control[0], control[1], control[2]],
                     dwelling: true,
                 })?;
-                let known = ctx.forecast.forecast(t, &measured.position_m);
+                let known = ctx.known(t, &measured.position_m, dt);
                 v.step(t, dt, &Command::Track(r), known, ctx.truth);
                 t += dt;
             }
@@ -828,8 +980,9 @@ fn fly_tour(
             v.reset_virtual(&measured.config);
             if let Some(p) = points.last_mut() {
                 p.dwell_farthest_m = Some(farthest);
+                p.dwell_heading_error_rad = heading_error;
                 // A hover that drifted off the point did not inspect it.
-                if hovers && farthest > DWELL_DRIFT_TOLERANCES * tol {
+                if hovers && farthest > DWELL_DRIFT_TOLERANCES * point_tol {
                     p.outcome = PointOutcome::Missed;
                 }
             }
@@ -866,6 +1019,7 @@ fn fly_tour(
         periodic_updates: count.periodic,
         anticipated_updates: count.anticipated,
         failed_updates: count.failed,
+        safety_stops: count.stops,
         max_position_error_m: count.max_error_m,
     };
     Ok(report)

@@ -119,6 +119,7 @@ mod tests {
             period_s: 2.0,
             position_tolerance_m: 1.5,
             arrival_tolerance_s: 3.0,
+            point_tolerance_m: 0.3,
         }
     }
 

@@ -141,6 +141,15 @@ impl Vehicle {
         }
     }
 
+    /// The direction the vehicle faces, rad: a quadrotor's yaw, the others' heading.
+    pub fn yaw_rad(&self) -> f64 {
+        match self {
+            Vehicle::PointMass { x, .. } => x[4],
+            Vehicle::Quadrotor { x, .. } => x[8],
+            Vehicle::Airship { x, .. } => x[4],
+        }
+    }
+
     /// The measurement, with `wind` the wind measured at the vehicle. A quadrotor slower
     /// through the air than `min_speed_mps` (hovering) is reported at that speed along its yaw.
     pub fn measure(&self, wind: Vector3<f64>, min_speed_mps: f64) -> Measured {
