@@ -21,6 +21,7 @@
 //!   vehicle is.
 
 mod hover;
+mod loiter;
 pub mod reference;
 pub mod supervisor;
 pub mod vehicle;
@@ -39,7 +40,7 @@ use crate::model::quadrotor::Quadrotor;
 use crate::model::WindSample;
 use crate::plan::compile::{NodeRole, Plan, Tour};
 use crate::plan::track::TrackReference;
-use crate::plan::{geometric, LegProblem, Sample, Trajectory};
+use crate::plan::{geometric, LegProblem, Trajectory};
 use crate::wind::WindField;
 use nalgebra::Vector3;
 
@@ -567,45 +568,6 @@ fn measured_state(m: &Measured) -> nalgebra::SVector<f64, 6> {
     nalgebra::SVector::<f64, 6>::new(p.x, p.y, p.z, c.path_angle_rad, c.heading_rad, c.speed_mps)
 }
 
-/// A loiter: circles to the left in the air mass through `c`, at its speed, at the turn rate
-/// that closes one circle in `duration_s` (kept between half the turn-rate limit and the
-/// limit, so a long dwell flies several tighter circles), drifting with the wind `w`.
-fn loiter(mission: &Mission, c: &Configuration, w: Vector3<f64>, duration_s: f64) -> Trajectory {
-    let max_rate = mission
-        .limits
-        .turn_rate_radps
-        .max
-        .min(-mission.limits.turn_rate_radps.min);
-    let omega = (std::f64::consts::TAU / duration_s)
-        .max(0.5 * max_rate)
-        .min(max_rate);
-    let (v, chi0) = (c.speed_mps, c.heading_rad);
-    let r = v / omega;
-    let n = (duration_s / 0.5).ceil().max(2.0) as usize;
-    let samples = (0..=n)
-        .map(|k| {
-            let t = duration_s * k as f64 / n as f64;
-            let chi = chi0 + omega * t;
-            let p = c.position_m
-                + Vector3::new(
-                    r * (chi.sin() - chi0.sin()),
-                    -r * (chi.cos() - chi0.cos()),
-                    0.0,
-                )
-                + w * t;
-            Sample {
-                t_s: t,
-                position_m: p,
-                path_angle_rad: 0.0,
-                heading_rad: chi,
-                speed_mps: v,
-                control: Vector3::new(0.0, if k < n { omega } else { 0.0 }, 0.0),
-            }
-        })
-        .collect();
-    Trajectory { samples }
-}
-
 /// What the reference jumped by at an update at `t`.
 fn replan_jump(
     kind: UpdateKind,
@@ -937,11 +899,20 @@ fn fly_tour(
             let until = t + target_node.dwell_s;
             let measured = ctx.measure(&v, t);
             let w = ctx.truth.truth(t, &measured.position_m);
-            let circle = PathReference {
-                trajectory: loiter(mission, &measured.config, w, target_node.dwell_s),
+            // A vehicle that cannot hover loiters on a ground-fixed circle through the point
+            // for whole orbits (`loiter`).
+            let circle = (!hovers).then(|| PathReference {
+                trajectory: loiter::ground_fixed(
+                    mission,
+                    &target.position_m,
+                    &measured.config,
+                    w,
+                    target_node.dwell_s,
+                ),
                 origin_s: t,
                 wind: PlanningWind::Constant(w),
-            };
+            });
+            let until = circle.as_ref().map_or(until, PathReference::end_s);
             v.reset_virtual(&measured.config);
             let mut farthest = 0.0f64;
             let mut heading_error = None;
@@ -959,7 +930,7 @@ fn fly_tour(
                 farthest = held.farthest_m;
                 heading_error = Some(held.heading_error_rad);
             }
-            while !hovers && t < until - 1e-9 {
+            while let Some(circle) = circle.as_ref().filter(|_| t < until - 1e-9) {
                 let measured = ctx.measure(&v, t);
                 farthest = farthest.max((measured.position_m - target.position_m).norm());
                 let r = circle.at(t);

@@ -1,0 +1,361 @@
+//! The dwell of a vehicle that cannot hover (point mass, airship): a loiter on a circle fixed
+//! over the ground through the point, as fixed-wing autopilots orbit a point in the wind
+//! (ArduPilot's LOITER_TURNS, PX4's orbit), planned when the vehicle reaches the point: its
+//! circle (radius, side), its entry (tangent to the vehicle's ground track at the point) and its
+//! exit (back at the point after whole orbits, along the same track). In a wind `w` the air
+//! heading must turn faster on the downwind side; the radius is the smallest whose steepest turn
+//! is [`TURN_SHARE`] of the turn-rate limit. Of the two circles tangent to the track (left and
+//! right), the one that keeps the obstacles' clearance is flown (the one farther from them when
+//! neither does, and the report's clearance then says so). When the airspeed cannot beat the
+//! wind, the old loiter in the air mass is the fallback ([`in_air_mass`]).
+//!
+//! Geometry, for a ground circle of radius `r` and unit tangent `t(theta)` at the angle `theta`
+//! about its centre: the ground speed `s` with air speed `V` solves `|s t - w| = V`,
+//! `s = t.w + sqrt(V^2 - |w|^2 + (t.w)^2)`; `theta' = s / r`; the air heading is the direction
+//! of `s t - w`, so `chi' = (d chi / d theta) s / r`, and `r = max |d chi / d theta| s / omega`
+//! for a largest rate `omega`.
+
+use crate::ir::{Configuration, Mission, Obstacles};
+use crate::plan::{Sample, Trajectory};
+use nalgebra::Vector3;
+use std::f64::consts::TAU;
+
+/// Of the turn-rate limit, what the loiter's steepest turn uses (the rest for the law's
+/// corrections in gusts).
+pub const TURN_SHARE: f64 = 0.7;
+
+/// Directions tried for the centre of a circle through the point when neither tangent circle
+/// keeps the clearance.
+const CENTRE_DIRECTIONS: usize = 16;
+
+/// Angular steps of the circle's construction (and its samples per orbit).
+const STEPS: usize = 360;
+
+/// The loiter for a dwell of `dwell_s` at `point` for a vehicle flying `c` (measured there) in
+/// the wind `w` (held constant): whole orbits, at least one, as close to the dwell as they come.
+pub fn ground_fixed(
+    mission: &Mission,
+    point: &Vector3<f64>,
+    c: &Configuration,
+    w: Vector3<f64>,
+    dwell_s: f64,
+) -> Trajectory {
+    let l = &mission.limits;
+    let wh = Vector3::new(w.x, w.y, 0.0);
+    // The airspeed: the point's, raised to beat the wind by 30 % where the limits allow.
+    let v = c
+        .speed_mps
+        .max(1.3 * wh.norm())
+        .clamp(l.speed_mps.min, l.speed_mps.max);
+    let omega = TURN_SHARE * l.turn_rate_radps.max.min(-l.turn_rate_radps.min);
+    if v <= 1.05 * wh.norm() || omega <= 0.0 {
+        return in_air_mass(mission, c, w, dwell_s);
+    }
+    // The ground track at the point: the air velocity plus the wind, level.
+    let air = Vector3::new(c.heading_rad.cos(), c.heading_rad.sin(), 0.0) * v;
+    let track = (air + wh).normalize();
+    // Candidates: the two circles tangent to the track (entered without a turn), then circles
+    // through the point with their centre in each of CENTRE_DIRECTIONS directions, either way
+    // round (entered with a turn the law flies).
+    let left = Vector3::new(-track.y, track.x, 0.0);
+    let mut candidates = vec![
+        circle(point, &left, 1.0, v, &wh, omega),
+        circle(point, &-left, -1.0, v, &wh, omega),
+    ];
+    for k in 0..CENTRE_DIRECTIONS {
+        let a = TAU * k as f64 / CENTRE_DIRECTIONS as f64;
+        let normal = Vector3::new(a.cos(), a.sin(), 0.0);
+        for side in [1.0, -1.0] {
+            candidates.push(circle(point, &normal, side, v, &wh, omega));
+        }
+    }
+    let best = if mission.obstacles.items.is_empty() {
+        &candidates[0]
+    } else {
+        let clearance: Vec<f64> = candidates
+            .iter()
+            .map(|k| k.least_clearance(&mission.obstacles))
+            .collect();
+        let turn = |k: &Circle| k.tangent().angle(&track);
+        let clear = (0..candidates.len())
+            .filter(|&i| clearance[i] >= mission.obstacles.clearance_m)
+            .min_by(|&i, &j| turn(&candidates[i]).total_cmp(&turn(&candidates[j])));
+        let i = clear.unwrap_or_else(|| {
+            (0..candidates.len())
+                .max_by(|&i, &j| clearance[i].total_cmp(&clearance[j]))
+                .expect("candidates")
+        });
+        &candidates[i]
+    };
+    best.trajectory(v, &wh, dwell_s, c.position_m.z)
+}
+
+/// One ground circle through the point, its centre along `normal` from it, flown
+/// counter-clockwise (`side` 1) or clockwise (-1).
+struct Circle {
+    centre: Vector3<f64>,
+    radius_m: f64,
+    /// Angle of the point about the centre, rad.
+    theta0: f64,
+    side: f64,
+}
+
+fn circle(
+    point: &Vector3<f64>,
+    normal: &Vector3<f64>,
+    side: f64,
+    v: f64,
+    w: &Vector3<f64>,
+    omega: f64,
+) -> Circle {
+    let theta0 = (-normal.y).atan2(-normal.x);
+    // r from the steepest air-heading turn per ground angle (module doc).
+    let mut steepest = 0.0f64;
+    let mut previous: Option<f64> = None;
+    let h = TAU / STEPS as f64;
+    for k in 0..=STEPS {
+        let theta = theta0 + side * h * k as f64;
+        let (s, chi) = ground_speed_heading(theta, side, v, w);
+        if let Some(p) = previous {
+            let dchi = crate::control::rclf::wrap_angle(chi - p) / h;
+            steepest = steepest.max(dchi.abs() * s);
+        }
+        previous = Some(chi);
+    }
+    Circle {
+        centre: point + normal * (steepest / omega),
+        radius_m: steepest / omega,
+        theta0,
+        side,
+    }
+}
+
+/// Ground speed and air heading at angle `theta` of a circle flown on `side` at airspeed `v`.
+fn ground_speed_heading(theta: f64, side: f64, v: f64, w: &Vector3<f64>) -> (f64, f64) {
+    let t = Vector3::new(-theta.sin(), theta.cos(), 0.0) * side;
+    let tw = t.dot(w);
+    let s = tw + (v * v - w.norm_squared() + tw * tw).max(0.0).sqrt();
+    let air = t * s - w;
+    (s, air.y.atan2(air.x))
+}
+
+impl Circle {
+    /// The ground direction at the point.
+    fn tangent(&self) -> Vector3<f64> {
+        Vector3::new(-self.theta0.sin(), self.theta0.cos(), 0.0) * self.side
+    }
+
+    fn at(&self, theta: f64, z: f64) -> Vector3<f64> {
+        self.centre
+            + Vector3::new(theta.cos(), theta.sin(), 0.0) * self.radius_m
+            + Vector3::new(0.0, 0.0, z - self.centre.z)
+    }
+
+    fn least_clearance(&self, obstacles: &Obstacles) -> f64 {
+        (0..STEPS)
+            .map(|k| self.at(self.theta0 + TAU * k as f64 / STEPS as f64, self.centre.z))
+            .flat_map(|p| obstacles.items.iter().map(move |o| o.shape.distance(&p)))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whole orbits from the point back to it, sampled every [`STEPS`]-th of a turn.
+    fn trajectory(&self, v: f64, w: &Vector3<f64>, dwell_s: f64, z: f64) -> Trajectory {
+        let h = TAU / STEPS as f64;
+        // One orbit's time: the integral of r / s over the angle (midpoint rule).
+        let orbit_s: f64 = (0..STEPS)
+            .map(|k| {
+                let theta = self.theta0 + self.side * h * (k as f64 + 0.5);
+                self.radius_m * h / ground_speed_heading(theta, self.side, v, w).0
+            })
+            .sum();
+        let orbits = ((dwell_s / orbit_s).round() as usize).max(1);
+        let mut samples = Vec::with_capacity(orbits * STEPS + 1);
+        let mut t = 0.0;
+        let mut chi_unwrapped: Option<f64> = None;
+        for k in 0..=orbits * STEPS {
+            let theta = self.theta0 + self.side * h * k as f64;
+            let (_, chi) = ground_speed_heading(theta, self.side, v, w);
+            let chi = match chi_unwrapped {
+                Some(p) => p + crate::control::rclf::wrap_angle(chi - p),
+                None => chi,
+            };
+            chi_unwrapped = Some(chi);
+            samples.push(Sample {
+                t_s: t,
+                position_m: self.at(theta, z),
+                path_angle_rad: 0.0,
+                heading_rad: chi,
+                speed_mps: v,
+                control: Vector3::zeros(),
+            });
+            // Midpoint time of the next step.
+            let (s_mid, _) = ground_speed_heading(theta + self.side * 0.5 * h, self.side, v, w);
+            t += self.radius_m * h / s_mid;
+        }
+        // The turn rate applied from each sample to the next (the last holds it at 0).
+        for k in 0..samples.len() - 1 {
+            let dt = samples[k + 1].t_s - samples[k].t_s;
+            samples[k].control.y = (samples[k + 1].heading_rad - samples[k].heading_rad) / dt;
+        }
+        Trajectory { samples }
+    }
+}
+
+/// The fallback: circles to the left in the air mass through `c`, at its speed, at the turn
+/// rate that closes one circle in `duration_s` (kept between half the turn-rate limit and the
+/// limit, so a long dwell flies several tighter circles), drifting with the wind `w`.
+pub fn in_air_mass(
+    mission: &Mission,
+    c: &Configuration,
+    w: Vector3<f64>,
+    duration_s: f64,
+) -> Trajectory {
+    let max_rate = mission
+        .limits
+        .turn_rate_radps
+        .max
+        .min(-mission.limits.turn_rate_radps.min);
+    let omega = (TAU / duration_s).max(0.5 * max_rate).min(max_rate);
+    let (v, chi0) = (c.speed_mps, c.heading_rad);
+    let r = v / omega;
+    let n = (duration_s / 0.5).ceil().max(2.0) as usize;
+    let samples = (0..=n)
+        .map(|k| {
+            let t = duration_s * k as f64 / n as f64;
+            let chi = chi0 + omega * t;
+            let p = c.position_m
+                + Vector3::new(
+                    r * (chi.sin() - chi0.sin()),
+                    -r * (chi.cos() - chi0.cos()),
+                    0.0,
+                )
+                + w * t;
+            Sample {
+                t_s: t,
+                position_m: p,
+                path_angle_rad: 0.0,
+                heading_rad: chi,
+                speed_mps: v,
+                control: Vector3::new(0.0, if k < n { omega } else { 0.0 }, 0.0),
+            }
+        })
+        .collect();
+    Trajectory { samples }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::{Obstacle, Shape};
+    use crate::span::Span;
+
+    /// A point mass of 4 m/s top speed and a 30 deg/s turn rate (the example's vehicle with
+    /// other limits).
+    fn mission() -> Mission {
+        let mut m = crate::check_source(include_str!("../../../missions/example-3-1.mission"))
+            .mission
+            .expect("the example checks");
+        m.limits.speed_mps.max = 4.0;
+        m.limits.turn_rate_radps.min = -30f64.to_radians();
+        m.limits.turn_rate_radps.max = 30f64.to_radians();
+        m
+    }
+
+    fn config(heading_rad: f64, speed_mps: f64) -> Configuration {
+        Configuration {
+            position_m: Vector3::new(10.0, 20.0, 5.0),
+            path_angle_rad: 0.0,
+            heading_rad,
+            speed_mps,
+        }
+    }
+
+    /// Calm air: a circle of radius V / (0.7 omega) (the air heading turns as the ground
+    /// angle: d chi / d theta = 1), from the point back to it, whole orbits nearest the dwell.
+    #[test]
+    fn in_calm_air_the_circle_has_the_kinematic_radius() {
+        let m = mission();
+        let c = config(0.3, 3.0);
+        let omega = TURN_SHARE * 30f64.to_radians();
+        let t = ground_fixed(&m, &c.position_m, &c, Vector3::zeros(), 100.0);
+        let r = 3.0 / omega;
+        let orbit_s = TAU * r / 3.0;
+        let first = t.samples[0].position_m;
+        let last = t.samples[t.samples.len() - 1].position_m;
+        // Rounding of the sum of 360 steps: 1e-9 m.
+        assert!((first - c.position_m).norm() < 1e-9 && (last - c.position_m).norm() < 1e-9);
+        let orbits = (100.0 / orbit_s).round();
+        assert!(
+            (t.duration_s() - orbits * orbit_s).abs() < 1e-6,
+            "{}",
+            t.duration_s()
+        );
+        let centre =
+            t.samples.iter().map(|s| s.position_m).sum::<Vector3<f64>>() / t.samples.len() as f64;
+        for s in &t.samples {
+            // The mean of the samples is within r / 360 of the centre (the repeated point).
+            assert!(((s.position_m - centre).norm() - r).abs() < r / 100.0);
+        }
+    }
+
+    /// In a 2 m/s wind the ground circle is flown at the airspeed (finite differences of the
+    /// samples' positions against air velocity + wind, within 0.5 %: the step is a degree), and
+    /// its steepest turn is 0.7 of the turn-rate limit (within 1 %, the step's resolution).
+    #[test]
+    fn in_wind_the_circle_is_flown_at_the_airspeed_within_the_turn_rate() {
+        let m = mission();
+        let c = config(1.0, 3.0);
+        let w = Vector3::new(2.0, 0.0, 0.0);
+        let t = ground_fixed(&m, &c.position_m, &c, w, 60.0);
+        let mut steepest = 0.0f64;
+        for p in t.samples.windows(2) {
+            let dt = p[1].t_s - p[0].t_s;
+            let ground = (p[1].position_m - p[0].position_m) / dt;
+            let chi = 0.5 * (p[0].heading_rad + p[1].heading_rad);
+            let air = Vector3::new(chi.cos(), chi.sin(), 0.0) * 3.0;
+            assert!(
+                (ground - (air + w)).norm() < 0.005 * 3.0,
+                "{ground} vs {}",
+                air + w
+            );
+            steepest = steepest.max(p[0].control.y.abs());
+        }
+        let omega = TURN_SHARE * 30f64.to_radians();
+        assert!(
+            (steepest / omega - 1.0).abs() < 0.01,
+            "{steepest} vs {omega}"
+        );
+    }
+
+    /// A wall 3 m beside the point across the track: the tangent circles run into it, so the
+    /// loiter flown is one through the point that keeps the clearance.
+    #[test]
+    fn the_circle_keeps_clear_of_a_wall_beside_the_point() {
+        let mut m = mission();
+        m.obstacles.clearance_m = 1.0;
+        // A wall 3 m north of the point, the track north, into it: both tangent circles
+        // (radius 8.2 m, centres 8.2 m east and west of the point) reach y = 28.2.
+        m.obstacles.items.push(Obstacle {
+            name: "wall".into(),
+            shape: Shape::Box(crate::ir::Aabb {
+                min_m: Vector3::new(-100.0, 23.0, 0.0),
+                max_m: Vector3::new(100.0, 24.0, 50.0),
+            }),
+            span: Span::new(0, 0),
+        });
+        let c = config(std::f64::consts::FRAC_PI_2, 3.0);
+        let t = ground_fixed(&m, &c.position_m, &c, Vector3::zeros(), 60.0);
+        let northmost = t
+            .samples
+            .iter()
+            .map(|s| s.position_m.y)
+            .fold(f64::MIN, f64::max);
+        assert!(northmost < 22.0 + 1e-9, "reaches y = {northmost}");
+        let least = t
+            .samples
+            .iter()
+            .map(|s| m.obstacles.items[0].shape.distance(&s.position_m))
+            .fold(f64::INFINITY, f64::min);
+        assert!(least >= 1.0, "least clearance {least}");
+    }
+}
