@@ -4,7 +4,7 @@
 //! independent checker (`plan::trajectory::verify`). A mission no plan exists for (a point no
 //! trajectory of the kinematic model leaves in the forecast wind) must be refused with a
 //! diagnostic whose suggested changes, applied, make it plan. `bench/corpus.sh` runs the same
-//! on hundreds of missions.
+//! on hundreds of missions. The quadrotor missions among them are also flown (issue 19).
 //!
 //! Three tests of ten missions each, so that the test harness plans them two at a time.
 
@@ -73,4 +73,54 @@ fn generated_missions_11_to_20_plan_and_every_leg_verifies() {
 #[test]
 fn generated_missions_21_to_30_plan_and_every_leg_verifies() {
     plan_seeds(21..=30);
+}
+
+/// Issue 19's CI subset: every quadrotor mission among `seeds` flies to success in its own
+/// wind, each dwell within 0.5 m of its point and 5 degrees of its heading (the issue's
+/// figures; measured at most 0.30 m and 2.0 degrees on these seeds). The other kinds do not
+/// fly to success yet (docs/simulation.md, "Generated missions"); `bench/flights.sh` measures
+/// them all.
+fn fly_quadrotors(seeds: std::ops::RangeInclusive<u64>) -> usize {
+    let mut flown = 0;
+    for seed in seeds {
+        let g = generate(seed);
+        let Some(mission) = missionc::check_source(&g.source).mission else {
+            continue;
+        };
+        if !matches!(
+            mission.vehicle.kind,
+            missionc::ir::VehicleKind::Quadrotor(_)
+        ) {
+            continue;
+        }
+        let Ok(plan) = missionc::plan::compile(&mission) else {
+            continue;
+        };
+        let wind = missionc::wind::WindField::new(&mission.wind);
+        let flight = missionc::sim::flight::fly(&mission, &plan, &wind)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let r = &flight.report;
+        assert!(r.success, "seed {seed}: {r:?}");
+        for p in r.tours.iter().flat_map(|t| &t.points) {
+            let d = p.dwell_farthest_m.unwrap_or(0.0);
+            let h = p.dwell_heading_error_rad.unwrap_or(0.0).to_degrees();
+            assert!(
+                d <= 0.5 && h <= 5.0,
+                "seed {seed}, {}: {d} m, {h} deg",
+                p.name
+            );
+        }
+        flown += 1;
+    }
+    flown
+}
+
+#[test]
+fn generated_quadrotor_missions_1_to_15_fly() {
+    assert!(fly_quadrotors(1..=15) >= 4);
+}
+
+#[test]
+fn generated_quadrotor_missions_16_to_30_fly() {
+    assert!(fly_quadrotors(16..=30) >= 4);
 }
