@@ -39,13 +39,13 @@ pub fn quadrotor_limits(
         return;
     }
     // Each cut rounded down to what the warning prints, so that writing it silences it.
-    let a = a0.min(round(0.5 * budget, 2));
+    let a = a0.min(floor_to(0.5 * budget, 2));
     let v = v0
-        .min(round((0.8 * budget - a) / k, 1))
+        .min(floor_to((0.8 * budget - a) / k, 1))
         .max(limits.speed_mps.min);
     let along = a + k * v;
     let omega = omega0.min(
-        round(
+        floor_to(
             ((budget * budget - along * along).max(0.0).sqrt() / v).to_degrees(),
             1,
         )
@@ -61,7 +61,7 @@ pub fn quadrotor_limits(
     if omega < omega0 {
         cuts.push(format!(
             "turn_rate -{0} deg/s .. {0} deg/s",
-            fmt_num(round(omega.to_degrees(), 1))
+            fmt_num(floor_to(omega.to_degrees(), 1))
         ));
         limits.turn_rate_radps = cut(&limits.turn_rate_radps, omega);
     }
@@ -97,7 +97,7 @@ fn nearest(x: f64, digits: i32) -> f64 {
 }
 
 /// `x` to `digits` decimals, down (for the limits it cuts to).
-fn round(x: f64, digits: i32) -> f64 {
+fn floor_to(x: f64, digits: i32) -> f64 {
     let s = 10f64.powi(digits);
     (x * s).floor() / s
 }

@@ -204,7 +204,7 @@ impl Circle {
 /// The fallback: circles to the left in the air mass through `c`, at its speed, at the turn
 /// rate that closes one circle in `duration_s` (kept between half the turn-rate limit and the
 /// limit, so a long dwell flies several tighter circles), drifting with the wind `w`.
-pub fn in_air_mass(
+fn in_air_mass(
     mission: &Mission,
     c: &Configuration,
     w: Vector3<f64>,

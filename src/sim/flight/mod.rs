@@ -396,14 +396,12 @@ impl Context<'_> {
     /// vehicle, the measured one (ground velocity minus air velocity) through a first-order
     /// filter of time constant [`WIND_ESTIMATE_S`], from the forecast at the start.
     fn known(&mut self, t: f64, p: &Vector3<f64>, dt: f64) -> Vector3<f64> {
-        let forecast = self.forecast.forecast(t, p);
         if self.mission.control.law == ControlLaw::Thesis {
-            return forecast;
+            return self.forecast.forecast(t, p);
         }
-        let measured = self.truth.truth(t, p);
         let w = match self.estimate {
-            None => forecast,
-            Some(w) => w + (measured - w) * (dt / WIND_ESTIMATE_S).min(1.0),
+            None => self.forecast.forecast(t, p),
+            Some(w) => w + (self.truth.truth(t, p) - w) * (dt / WIND_ESTIMATE_S).min(1.0),
         };
         self.estimate = Some(w);
         w
@@ -568,21 +566,44 @@ fn measured_state(m: &Measured) -> nalgebra::SVector<f64, 6> {
     nalgebra::SVector::<f64, 6>::new(p.x, p.y, p.z, c.path_angle_rad, c.heading_rad, c.speed_mps)
 }
 
-/// What the reference jumped by at an update at `t`.
-fn replan_jump(
+/// A re-plan at an update of kind `kind` at `t`, from the configuration `from`, in the wind
+/// `wind` it held constant.
+struct Adopted<'c> {
     kind: UpdateKind,
     t: f64,
-    before: &crate::control::rclf::Reference,
-    after: &crate::control::rclf::Reference,
-) -> Replan {
-    let d = after.state - before.state;
-    Replan {
-        t_s: t,
-        kind,
-        position_jump_m: d.fixed_rows::<3>(0).norm(),
-        path_angle_jump_rad: d[3].abs(),
-        heading_jump_rad: crate::control::rclf::wrap_angle(d[4]).abs(),
-        speed_jump_mps: d[5].abs(),
+    from: &'c Configuration,
+    wind: Vector3<f64>,
+}
+
+impl Adopted<'_> {
+    /// Makes `trajectory` the reference: the supervisor's clock restarts on it, the virtual
+    /// vehicle moves to its start, and the record keeps what the reference jumped by.
+    fn adopt(
+        &self,
+        ctx: &mut Context,
+        v: &mut Vehicle,
+        supervisor: &mut Supervisor,
+        reference: &mut PathReference,
+        trajectory: Trajectory,
+    ) {
+        let t = self.t;
+        let before = reference.at(t);
+        supervisor.restart(t, trajectory.duration_s());
+        *reference = PathReference {
+            trajectory,
+            origin_s: t,
+            wind: PlanningWind::Constant(self.wind),
+        };
+        v.reset_virtual(self.from);
+        let d = reference.at(t).state - before.state;
+        ctx.record.replans.push(Replan {
+            t_s: t,
+            kind: self.kind,
+            position_jump_m: d.fixed_rows::<3>(0).norm(),
+            path_angle_jump_rad: d[3].abs(),
+            heading_jump_rad: crate::control::rclf::wrap_angle(d[4]).abs(),
+            speed_jump_mps: d[5].abs(),
+        });
     }
 }
 
@@ -694,6 +715,9 @@ fn fly_tour(
             let offset = measured.position_m - target.position_m;
             let distance = offset.norm();
             let gate = offset.dot(&ground_dir);
+            let r = reference.at(t);
+            let rp = Vector3::new(r.state[0], r.state[1], r.state[2]);
+            let off_reference = (measured.position_m - rp).norm() > tol;
             // A hovering vehicle at an inspection point flies its reference to the end (it
             // stops there) before it acquires the point: no jump from a moving reference to a
             // hold while it still approaches.
@@ -707,11 +731,7 @@ fn fly_tour(
             // back at full speed.
             if acquires
                 && distance <= APPROACH_TOLERANCES * tol
-                && (t + 1e-9 >= reference.end_s() || {
-                    let r = reference.at(t);
-                    let rp = Vector3::new(r.state[0], r.state[1], r.state[2]);
-                    (measured.position_m - rp).norm() > tol
-                })
+                && (t + 1e-9 >= reference.end_s() || off_reference)
                 && line_clear(&mission.obstacles, &measured.position_m, &target.position_m)
             {
                 break (PointOutcome::Reached, distance);
@@ -730,8 +750,6 @@ fn fly_tour(
             }
             previous_gate = Some(gate);
             // Supervision.
-            let r = reference.at(t);
-            let rp = Vector3::new(r.state[0], r.state[1], r.state[2]);
             let w = ctx.truth.truth(t, &measured.position_m);
             // The configuration the re-planner flies to: the point's, or for a vehicle that
             // stops there, stopped in the wind it plans with.
@@ -767,17 +785,13 @@ fn fly_tour(
                 });
                 match candidate {
                     Some(trajectory) => {
-                        supervisor.restart(t, trajectory.duration_s());
-                        let before = r;
-                        reference = PathReference {
-                            trajectory,
-                            origin_s: t,
-                            wind: PlanningWind::Constant(w),
+                        let adopted = Adopted {
+                            kind,
+                            t,
+                            from: &measured.config,
+                            wind: w,
                         };
-                        v.reset_virtual(&measured.config);
-                        ctx.record
-                            .replans
-                            .push(replan_jump(kind, t, &before, &reference.at(t)));
+                        adopted.adopt(ctx, &mut v, &mut supervisor, &mut reference, trajectory);
                     }
                     None if hovers && kind == UpdateKind::Spatial => {
                         // Off its reference with no safe one from where it flies: the
@@ -795,22 +809,21 @@ fn fly_tour(
                             m.position_m,
                             v.yaw_rad(),
                         );
-                        let before = reference.at(t);
                         match replan(mission, &from, &goal, w) {
                             Some(trajectory) => {
-                                supervisor.restart(t, trajectory.duration_s());
-                                reference = PathReference {
-                                    trajectory,
-                                    origin_s: t,
-                                    wind: PlanningWind::Constant(w),
-                                };
-                                v.reset_virtual(&from);
-                                ctx.record.replans.push(replan_jump(
+                                let adopted = Adopted {
                                     kind,
                                     t,
-                                    &before,
-                                    &reference.at(t),
-                                ));
+                                    from: &from,
+                                    wind: w,
+                                };
+                                adopted.adopt(
+                                    ctx,
+                                    &mut v,
+                                    &mut supervisor,
+                                    &mut reference,
+                                    trajectory,
+                                );
                             }
                             None => supervisor.restart(t, (reference.end_s() - t).max(0.0)),
                         }
