@@ -44,8 +44,22 @@ pub fn travel_times(
 }
 
 /// [`travel_times`] at each mission time of `starts` (one per forecast segment), computed in
-/// one parallel pass over every entry of every matrix: a core left idle at the end of one
-/// matrix (waiting for its slowest entry) starts on the next.
+/// parallel passes over the entries of every matrix at once (a core left idle at the end of one
+/// matrix, waiting for its slowest entry, starts on the next):
+///
+/// 1. the probes of every row (departure) and column (arrival) ([`probes_of`]), with the full
+///    budget of wind solves;
+/// 2. the other entries: with the full budget between a row and a column that a probe opened
+///    (found an arc), else within [`FIRST_PASS_SOLVES`]. An entry whose search did not run out
+///    of those (`geometric::noting_exhaustion`) is final: a larger budget runs the same search;
+/// 3. those that ran out, with the full budget, unless their row or column has no arc at all
+///    (no probe opened it and nothing else in it succeeded): that one keeps its reasons. A
+///    departure that leaves for neither the base nor its two nearest nodes with the full
+///    search, nor for any node within the small budget, is taken to have no way out.
+///
+/// This spares a refused mission the full search of every arc of its isolated points
+/// (`docs/planning.md`, "Obstacles", with the seeds on which the matrices were the single full
+/// pass's, entry by entry).
 pub fn travel_times_at(
     mission: &Mission,
     nodes: &[&Node],
@@ -58,33 +72,118 @@ pub fn travel_times_at(
     let tests = || -> Vec<OnceLock<Option<usize>>> { (0..n).map(|_| OnceLock::new()).collect() };
     let departures: Vec<_> = starts.iter().map(|_| tests()).collect();
     let arrivals: Vec<_> = starts.iter().map(|_| tests()).collect();
-    // One task per entry (rather than per row: a row of obstacle-bound legs costs many times a
-    // free one, and a small matrix has few rows per thread); collected in row-major order.
-    let entries: Vec<Result<f64, GeometricError>> = (0..starts.len() * n * n)
-        .into_par_iter()
-        .map(|k| {
-            let (m, i, j) = (k / (n * n), k % (n * n) / n, k % n);
-            if i == j {
-                return Ok(0.0);
-            }
-            // Row 0 is the base (`mission_nodes`).
-            let (from, to, start_s) = (nodes[i], nodes[j], starts[m]);
-            let options = Options::default();
-            let problem = as_written(mission, wind, from, to, start_s);
-            let ends = || {
-                let test = |c: &Configuration, end| trapped_end(&problem, c, end, &options);
-                departures[m][i]
-                    .get_or_init(|| test(&from.config, End::Departure))
-                    .map(|o| (o, End::Departure))
-                    .or_else(|| {
-                        arrivals[m][j]
-                            .get_or_init(|| test(&to.config, End::Arrival))
-                            .map(|o| (o, End::Arrival))
-                    })
-            };
-            let (from_end, to_end) = ((from, i == 0), (to, j == 0));
-            entry_with_ends(mission, wind, from_end, to_end, start_s, &options, ends)
+    // Entry k is matrix m's (i, j), row-major.
+    let index = |k: usize| (k / (n * n), k % (n * n) / n, k % n);
+    let at = |m: usize, i: usize, j: usize| m * n * n + i * n + j;
+    // The entry and whether its search ran out of solves.
+    let entry_of = |k: usize, options: &Options| -> (Result<f64, GeometricError>, bool) {
+        let (m, i, j) = index(k);
+        if i == j {
+            return (Ok(0.0), false);
+        }
+        // Row 0 is the base (`mission_nodes`).
+        let (from, to, start_s) = (nodes[i], nodes[j], starts[m]);
+        let problem = as_written(mission, wind, from, to, start_s);
+        let ends = || {
+            let test = |c: &Configuration, end| trapped_end(&problem, c, end, options);
+            departures[m][i]
+                .get_or_init(|| test(&from.config, End::Departure))
+                .map(|o| (o, End::Departure))
+                .or_else(|| {
+                    arrivals[m][j]
+                        .get_or_init(|| test(&to.config, End::Arrival))
+                        .map(|o| (o, End::Arrival))
+                })
+        };
+        let (from_end, to_end) = ((from, i == 0), (to, j == 0));
+        geometric::noting_exhaustion(|| {
+            entry_with_ends(mission, wind, from_end, to_end, start_s, options, ends)
         })
+    };
+    let (small, full) = (
+        Options {
+            max_solves: FIRST_PASS_SOLVES,
+            ..Options::default()
+        },
+        Options::default(),
+    );
+    let total = starts.len() * n * n;
+    // The entries of `picked` by `options(k)`, in parallel (one task per entry rather than per
+    // row: a row of obstacle-bound legs costs many times a free one, and a small matrix has
+    // few rows per thread), into `entries`.
+    type Entry = Option<(Result<f64, GeometricError>, bool)>;
+    let run =
+        |entries: &mut [Entry], picked: Vec<usize>, options: &(dyn Fn(usize) -> Options + Sync)| {
+            let found: Vec<_> = picked
+                .par_iter()
+                .map(|&k| (k, entry_of(k, &options(k))))
+                .collect();
+            for (k, r) in found {
+                entries[k] = Some(r);
+            }
+        };
+    let mut entries: Vec<Entry> = vec![None; total];
+    let ok = |entries: &[Entry], k: usize| entries[k].as_ref().is_some_and(|e| e.0.is_ok());
+    // 1: the probes of every row and column, in full.
+    let probes: Vec<Vec<usize>> = (0..n).map(|i| probes_of(nodes, i)).collect();
+    let mut probed: Vec<usize> = (0..starts.len())
+        .flat_map(|m| {
+            let probes = &probes;
+            (0..n).flat_map(move |i| {
+                probes[i]
+                    .iter()
+                    .flat_map(move |&p| [at(m, i, p), at(m, p, i)])
+            })
+        })
+        .collect();
+    probed.sort_unstable();
+    probed.dedup();
+    run(&mut entries, probed, &|_| full);
+    let opened = |entries: &[Entry], m: usize, i: usize, row: bool| {
+        probes[i]
+            .iter()
+            .any(|&p| ok(entries, if row { at(m, i, p) } else { at(m, p, i) }))
+    };
+    let open: Vec<[bool; 2]> = (0..starts.len() * n)
+        .map(|mi| {
+            let (m, i) = (mi / n, mi % n);
+            [opened(&entries, m, i, true), opened(&entries, m, i, false)]
+        })
+        .collect();
+    // 2: the rest, in full between a row and a column that a probe opened, else within the
+    // small budget.
+    let both_open = |k: usize| {
+        let (m, i, j) = index(k);
+        open[m * n + i][0] && open[m * n + j][1]
+    };
+    let rest: Vec<usize> = (0..total).filter(|&k| entries[k].is_none()).collect();
+    let small_ones: Vec<usize> = rest.iter().copied().filter(|&k| !both_open(k)).collect();
+    run(&mut entries, rest, &|k| {
+        if both_open(k) {
+            full
+        } else {
+            small
+        }
+    });
+    // 3: what ran out of the small budget, in full, unless its row or column has no arc at all
+    // (no probe opened it and nothing else in it succeeded).
+    let shut = |entries: &[Entry], m: usize, i: usize, row: bool| {
+        !open[m * n + i][if row { 0 } else { 1 }]
+            && (0..n).all(|j| !ok(entries, if row { at(m, i, j) } else { at(m, j, i) }) || i == j)
+    };
+    let again: Vec<usize> = small_ones
+        .into_iter()
+        .filter(|&k| {
+            let (m, i, j) = index(k);
+            entries[k].as_ref().is_some_and(|e| e.1)
+                && !shut(&entries, m, i, true)
+                && !shut(&entries, m, j, false)
+        })
+        .collect();
+    run(&mut entries, again, &|_| full);
+    let entries: Vec<Result<f64, GeometricError>> = entries
+        .into_iter()
+        .map(|e| e.map_or(Err(GeometricError::NoConstruction), |(r, _)| r))
         .collect();
     let mut entries = entries.into_iter();
     starts
@@ -110,6 +209,27 @@ pub fn travel_times_at(
             TravelTimes { seconds, blocked }
         })
         .collect()
+}
+
+/// The wind solves of the entries outside the rows and columns their probes opened
+/// (`geometric::Options::max_solves`). A hopeless entry spends ~360 of the full budget before it
+/// fails (seed 990055), a leg in open air one; this settles the easy ones and finds the rows
+/// with no arc for a few solves each. Measured on the slowest refusal and two slow plans (seeds 990055, 1710064, 1710147,
+/// whole process, medians of three): 150, 80, 40 and 15 solves each did better than the one
+/// before, 15 by 2-8 % over 40; below that, the re-runs of legs among obstacles would grow.
+const FIRST_PASS_SOLVES: u32 = 15;
+
+/// The nodes a row or column with no arc after the first pass is tried with at the full
+/// budget, for node `i`: the base (in open air, as a rule) and the two nearest other nodes.
+fn probes_of(nodes: &[&Node], i: usize) -> Vec<usize> {
+    let p = nodes[i].config.position_m;
+    let mut others: Vec<usize> = (1..nodes.len()).filter(|&j| j != i).collect();
+    others.sort_by(|&a, &b| {
+        let d = |j: usize| (nodes[j].config.position_m - p).norm();
+        d(a).total_cmp(&d(b))
+    });
+    let base = (i != 0).then_some(0);
+    base.into_iter().chain(others.into_iter().take(2)).collect()
 }
 
 /// One entry of the matrix: the fast generator's time from `from` to `to` (each with whether

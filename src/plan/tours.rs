@@ -499,8 +499,14 @@ fn unservable(
         return PlanError::Route(e);
     };
     let round_trip_s = out + point.dwell_s + back;
+    // The endurance suggested serves every point alone (not only this one: with just enough
+    // for it, the next point out of reach would be refused in turn).
+    let alone = |k: usize| Some(travel[0].get(k).copied()?? + nodes[k].dwell_s + travel[k][0]?);
+    let worst_s = (1..nodes.len())
+        .filter_map(alone)
+        .fold(round_trip_s, f64::max);
     let reserve_s = mission.vehicle.reserve_s;
-    let minutes = ((round_trip_s + reserve_s) / 60.0).ceil();
+    let minutes = ((worst_s + reserve_s) / 60.0).ceil();
     PlanError::Unservable {
         point: point.name.clone(),
         round_trip_s,
@@ -508,7 +514,8 @@ fn unservable(
         endurance_s: minutes * 60.0,
         help: format!(
             "raise the vehicle's `endurance` to at least `{minutes} min`{}: then a tour serves \
-             `{}` alone; or move the base closer, or shorten the dwell",
+             `{}` alone, and every other point too; or move the base closer, or shorten the \
+             dwell",
             if reserve_s > 0.0 {
                 " (the reserve kept)"
             } else {

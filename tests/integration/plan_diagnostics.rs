@@ -160,13 +160,33 @@ fn an_unservable_point_is_named_with_the_endurance_that_serves_it() {
     };
     assert_eq!(point, "far");
     insta::assert_snapshot!("plan__unservable_point", render(UPWIND, e.clone()));
-    // The endurance the help asks for, written in the mission, makes it plan.
+    the_suggested_endurance_plans(UPWIND, help);
+    // With a second point farther out (named after the first: the one the error names asks
+    // for less), the endurance asked for serves it too.
+    let two = UPWIND.replace(
+        "  planner {",
+        "  inspect \"farther\" at (330, 0, 10) m heading 0 deg speed 1 m/s dwell 10 s\n  planner {",
+    );
+    let e = missionc::check_source(&two)
+        .mission
+        .map(|m| missionc::plan::compile(&m))
+        .expect("checks")
+        .expect_err("both are unservable");
+    let PlanError::Unservable { point, help, .. } = &e else {
+        panic!("expected an unservable point, got {e:?}");
+    };
+    assert_eq!(point, "far");
+    the_suggested_endurance_plans(&two, help);
+}
+
+/// The endurance `help` asks for, written in `source`, makes it plan.
+fn the_suggested_endurance_plans(source: &str, help: &str) {
     let minutes = help
         .split_once("at least `")
         .and_then(|(_, rest)| rest.split_once('`'))
         .map(|(m, _)| m.to_string())
         .unwrap_or_else(|| panic!("{help}"));
-    let fixed = UPWIND.replace("endurance 3 min", &format!("endurance {minutes}"));
+    let fixed = source.replace("endurance 3 min", &format!("endurance {minutes}"));
     let mission = missionc::check_source(&fixed)
         .mission
         .expect("the fix checks");

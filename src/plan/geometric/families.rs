@@ -17,6 +17,24 @@ use std::cell::Cell;
 #[derive(Debug)]
 pub(crate) struct Effort(Cell<u32>);
 
+thread_local! {
+    /// Whether an [`Effort`] of this thread refused a solve since [`noting_exhaustion`] began.
+    static EXHAUSTED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// `f()` and whether a search budget ran out in it (some [`Effort::spend`] refused). When
+/// none did, the result is the one any larger `Options::max_solves` gives: every search ran as
+/// it would have. A leg's search runs on the calling thread (the generator has no parallelism
+/// of its own), so a thread-local flag sees all of it.
+pub fn noting_exhaustion<T>(f: impl FnOnce() -> T) -> (T, bool) {
+    let before = EXHAUSTED.with(|e| e.replace(false));
+    let out = f();
+    let exhausted = EXHAUSTED.with(|e| e.get());
+    // Nested, the outer call sees the inner one's exhaustion too.
+    EXHAUSTED.with(|e| e.set(before || exhausted));
+    (out, exhausted)
+}
+
 impl Effort {
     pub(crate) fn new(solves: u32) -> Self {
         Effort(Cell::new(solves))
@@ -26,6 +44,7 @@ impl Effort {
     pub(crate) fn spend(&self) -> bool {
         let left = self.0.get();
         if left == 0 {
+            EXHAUSTED.with(|e| e.set(true));
             return false;
         }
         self.0.set(left - 1);
@@ -139,4 +158,31 @@ pub(crate) fn single_family(
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exhaustion_is_noted_only_when_a_budget_refuses_and_nested_calls_pass_it_out() {
+        let spend = |budget: u32, solves: u32| {
+            let effort = Effort::new(budget);
+            (0..solves).all(|_| effort.spend())
+        };
+        // A search within its budget: every solve granted, nothing noted.
+        assert_eq!(noting_exhaustion(|| spend(3, 3)), (true, false));
+        // One solve too many: refused, and noted.
+        assert_eq!(noting_exhaustion(|| spend(3, 4)), (false, true));
+        // Inside an outer call, the inner exhaustion reaches the outer one; an inner call that
+        // ran within its budget does not clear what the outer one saw before it.
+        let (inner, outer) = noting_exhaustion(|| {
+            let first = noting_exhaustion(|| spend(1, 2)).1;
+            let second = noting_exhaustion(|| spend(5, 1)).1;
+            (first, second)
+        });
+        assert_eq!((inner, outer), ((true, false), true));
+        // Each call starts afresh.
+        assert_eq!(noting_exhaustion(|| spend(2, 1)), (true, false));
+    }
 }

@@ -38,6 +38,8 @@ pub mod turn;
 pub mod vertical;
 pub mod wind;
 
+pub use families::noting_exhaustion;
+
 #[cfg(test)]
 mod tests;
 
