@@ -150,33 +150,35 @@ mission "upwind" {
 
 #[test]
 fn an_unservable_point_is_named_with_the_endurance_that_serves_it() {
-    let e = missionc::check_source(UPWIND)
-        .mission
-        .map(|m| missionc::plan::compile(&m))
-        .expect("checks")
-        .expect_err("the wind makes it unservable");
-    let PlanError::Unservable { point, help, .. } = &e else {
-        panic!("expected an unservable point, got {e:?}");
-    };
-    assert_eq!(point, "far");
-    insta::assert_snapshot!("plan__unservable_point", render(UPWIND, e.clone()));
-    the_suggested_endurance_plans(UPWIND, help);
+    let (e, help) = unservable(UPWIND, "far");
+    insta::assert_snapshot!("plan__unservable_point", render(UPWIND, e));
+    the_suggested_endurance_plans(UPWIND, &help);
     // With a second point farther out (named after the first: the one the error names asks
     // for less), the endurance asked for serves it too.
     let two = UPWIND.replace(
         "  planner {",
         "  inspect \"farther\" at (330, 0, 10) m heading 0 deg speed 1 m/s dwell 10 s\n  planner {",
     );
-    let e = missionc::check_source(&two)
+    let (_, help) = unservable(&two, "far");
+    the_suggested_endurance_plans(&two, &help);
+}
+
+/// The plan error of `source`, which must name `point` unservable, and its help.
+fn unservable(source: &str, point: &str) -> (PlanError, String) {
+    let e = missionc::check_source(source)
         .mission
         .map(|m| missionc::plan::compile(&m))
         .expect("checks")
-        .expect_err("both are unservable");
-    let PlanError::Unservable { point, help, .. } = &e else {
+        .expect_err("the wind makes it unservable");
+    let PlanError::Unservable {
+        point: named, help, ..
+    } = &e
+    else {
         panic!("expected an unservable point, got {e:?}");
     };
-    assert_eq!(point, "far");
-    the_suggested_endurance_plans(&two, help);
+    assert_eq!(named, point);
+    let help = help.clone();
+    (e, help)
 }
 
 /// The endurance `help` asks for, written in `source`, makes it plan.
