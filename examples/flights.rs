@@ -168,6 +168,8 @@ fn main() -> ExitCode {
     // Chatter of each rate, per flight (sign changes per second), by vehicle.
     let mut chatter: BTreeMap<&str, [Vec<f64>; 3]> = BTreeMap::new();
     let (mut mc_runs, mut mc_successes, mut mc_close) = (0usize, 0usize, 0usize);
+    // Monte Carlo by vehicle: (runs, successes).
+    let mut mc_by_vehicle: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
     for f in &flown {
         let entry = by_kind.entry(f.kind.clone()).or_default();
         entry.0 += 1;
@@ -176,6 +178,9 @@ fn main() -> ExitCode {
             mc_runs += runs;
             mc_successes += ok;
             mc_close += close;
+            let by = mc_by_vehicle.entry(f.vehicle).or_default();
+            by.0 += runs;
+            by.1 += ok;
         }
         let flight = match &f.flight {
             Ok(flight) => flight,
@@ -280,6 +285,12 @@ fn main() -> ExitCode {
             "monte carlo: {mc_successes} of {mc_runs} runs succeeded ({:.1} %), {mc_close} closer than half the clearance",
             100.0 * mc_successes as f64 / mc_runs.max(1) as f64
         );
+        for (vehicle, (runs, ok)) in &mc_by_vehicle {
+            println!(
+                "  {vehicle}: {ok} of {runs} ({:.1} %)",
+                100.0 * *ok as f64 / (*runs).max(1) as f64
+            );
+        }
     }
     walls.sort_by(f64::total_cmp);
     println!(
