@@ -181,6 +181,7 @@ pub fn travel_times_at(
         })
         .collect();
     run(&mut entries, again, &|_| full);
+    // Every entry is computed by now (pass 2 took all that pass 1 left).
     let entries: Vec<Result<f64, GeometricError>> = entries
         .into_iter()
         .map(|e| e.map_or(Err(GeometricError::NoConstruction), |(r, _)| r))
@@ -212,15 +213,16 @@ pub fn travel_times_at(
 }
 
 /// The wind solves of the entries outside the rows and columns their probes opened
-/// (`geometric::Options::max_solves`). A hopeless entry spends ~360 of the full budget before it
-/// fails (seed 990055), a leg in open air one; this settles the easy ones and finds the rows
-/// with no arc for a few solves each. Measured on the slowest refusal and two slow plans (seeds 990055, 1710064, 1710147,
-/// whole process, medians of three): 150, 80, 40 and 15 solves each did better than the one
-/// before, 15 by 2-8 % over 40; below that, the re-runs of legs among obstacles would grow.
+/// (`geometric::Options::max_solves`). A hopeless entry spends ~360 of the full budget before
+/// it fails (seed 990055), a leg in open air one; this settles the easy ones and finds the rows
+/// with no arc for a few solves each. Measured (with a first version that ran this budget over
+/// every entry before the probes) on the slowest refusal and two slow plans (seeds 990055,
+/// 1710064, 1710147; whole process, medians of three): 150, 80, 40 and 15 solves each did
+/// better than the one before, 15 by 2-8 % over 40.
 const FIRST_PASS_SOLVES: u32 = 15;
 
-/// The nodes a row or column with no arc after the first pass is tried with at the full
-/// budget, for node `i`: the base (in open air, as a rule) and the two nearest other nodes.
+/// The nodes node `i`'s row and column are probed with, in full, before the rest: the base (in
+/// open air, as a rule) and the two nearest other nodes.
 fn probes_of(nodes: &[&Node], i: usize) -> Vec<usize> {
     let p = nodes[i].config.position_m;
     let mut others: Vec<usize> = (1..nodes.len()).filter(|&j| j != i).collect();
