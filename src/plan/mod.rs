@@ -24,4 +24,4 @@ pub mod track;
 pub mod trajectory;
 
 pub use compile::{compile, compile_with_progress, Plan, PlanError, Progress, Stage};
-pub use trajectory::{LegProblem, Sample, Trajectory, Violation};
+pub use trajectory::{LegProblem, Sample, Trajectory, Violation, TRACKING_MARGIN_M};

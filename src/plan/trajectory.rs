@@ -76,10 +76,38 @@ pub struct LegProblem<'a> {
     pub obstacles: &'a Obstacles,
 }
 
+/// The margin a planned leg keeps beyond the obstacles' clearance where its ends leave room, m
+/// (ours, issue 19; the thesis plans at the clearance itself): room for the tracking error, so
+/// that the flown path stays out of the clearance as well as the reference. Its size is the
+/// quadrotors' measured lag in turns near obstacles: the flights on generated missions entered
+/// the clearance by 0.1-1.3 m before it (docs/planning.md, "Tracking margin").
+pub const TRACKING_MARGIN_M: f64 = 1.0;
+
 impl LegProblem<'_> {
     /// A planar leg: the mission has no vertical limits, so z and gamma stay fixed.
     pub fn is_planar(&self) -> bool {
         self.limits.vertical.is_none()
+    }
+
+    /// The margin beyond the clearance the planners keep on this leg: [`TRACKING_MARGIN_M`],
+    /// at most half the room its ends have (the least distance of `from` or `to` to an obstacle
+    /// less the clearance), so that both ends stay outside the grown clearance; 0 without
+    /// obstacles. A planner that finds no leg with it may plan at the clearance itself.
+    pub fn tracking_margin_m(&self) -> f64 {
+        let c = self.obstacles.clearance_m;
+        let room = |p: &Vector3<f64>| {
+            self.obstacles
+                .items
+                .iter()
+                .map(|o| o.shape.distance(p) - c)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let room = room(&self.from.position_m).min(room(&self.to.position_m));
+        if room.is_finite() {
+            TRACKING_MARGIN_M.min(0.5 * room).max(0.0)
+        } else {
+            0.0
+        }
     }
 }
 

@@ -174,9 +174,12 @@ pub(super) fn build<'a>(
         fixed,
         terminal: xf,
         clearance,
-        // Kept with a margin of the defect tolerance, up to which the SQP may violate it: the
-        // samples then keep the clearance itself, which `trajectory::verify` checks to 1e-9.
-        clearance_m: problem.obstacles.clearance_m + options.tol_defect,
+        // Kept with the tracking margin (`LegProblem::tracking_margin_m`) and a margin of the
+        // defect tolerance, up to which the SQP may violate it: the samples then keep the
+        // clearance itself, which `trajectory::verify` checks to 1e-9.
+        clearance_m: problem.obstacles.clearance_m
+            + problem.tracking_margin_m()
+            + options.tol_defect,
         altitude_m: problem.from.position_m.z,
         scale,
         time_scale_s: t0,

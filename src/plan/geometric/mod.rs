@@ -45,6 +45,7 @@ mod tests;
 
 pub use envelope::Envelope;
 
+use crate::ir::Obstacles;
 use crate::plan::{LegProblem, Trajectory};
 use miette::Diagnostic;
 use tangent::Search;
@@ -131,6 +132,9 @@ pub struct Options {
     /// default; a quarter as many again for its escape maneuvers). A leg found within a
     /// smaller budget is found within a larger one: the search's order does not depend on it.
     pub max_solves: u32,
+    /// [`plan_with`] keeps the tracking margin ([`LegProblem::tracking_margin_m`]; on by
+    /// default; off to compare with [`leg_time`], which prices the leg at the clearance).
+    pub tracking_margin: bool,
 }
 
 impl Default for Options {
@@ -140,6 +144,7 @@ impl Default for Options {
             search: Search::default(),
             fail_fast: true,
             max_solves: route::MAX_SOLVES,
+            tracking_margin: true,
         }
     }
 }
@@ -151,8 +156,14 @@ pub fn plan(problem: &LegProblem) -> Result<Trajectory, GeometricError> {
 
 /// The fast trajectory of a leg: samples every `sample_step_s` and at every switch of the
 /// controls, from `problem.from` at t = 0 to `problem.to`.
+///
+/// The trajectory keeps the clearance grown by the problem's tracking margin
+/// ([`LegProblem::tracking_margin_m`]), or where no leg does (a gap narrower than the margins),
+/// the clearance itself. [`leg_time`] does not: the travel-time matrix prices its arcs at the
+/// clearance (the planner's refined legs replace its estimates where they are slower), so the
+/// margin costs the matrix nothing.
 pub fn plan_with(problem: &LegProblem, options: &Options) -> Result<Trajectory, GeometricError> {
-    let route = route::route(problem, options)?;
+    let route = kept_route(problem, options)?;
     let mut samples = Vec::new();
     let mut offset = 0.0;
     for leg in route.legs() {
@@ -178,7 +189,30 @@ pub fn plan_with(problem: &LegProblem, options: &Options) -> Result<Trajectory, 
     Ok(Trajectory { samples })
 }
 
-/// The duration of [`plan`]'s trajectory without sampling it: no allocation.
+/// The route of [`plan_with`]: with the tracking margin, else at the clearance. A leg trapped
+/// at the clearance (or refused for its limits or the wind) is not searched again.
+fn kept_route(problem: &LegProblem, options: &Options) -> Result<route::Route, GeometricError> {
+    let margin_m = problem.tracking_margin_m();
+    if margin_m <= 0.0 || !options.tracking_margin {
+        return route::route(problem, options);
+    }
+    let grown = Obstacles {
+        clearance_m: problem.obstacles.clearance_m + margin_m,
+        items: problem.obstacles.items.clone(),
+    };
+    let kept = LegProblem {
+        obstacles: &grown,
+        ..*problem
+    };
+    match route::route(&kept, options) {
+        Ok(route) => Ok(route),
+        Err(e) if !e.another_leg_may_help() => Err(e),
+        Err(_) => route::route(problem, options),
+    }
+}
+
+/// The duration of [`plan`]'s trajectory at the clearance itself (without the tracking margin)
+/// without sampling it: no allocation.
 pub fn leg_time(problem: &LegProblem) -> Result<f64, GeometricError> {
     leg_time_with(problem, &Options::default())
 }

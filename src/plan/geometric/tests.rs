@@ -323,7 +323,35 @@ fn a_pier_between_start_and_goal_is_flown_around() {
     // ... the planned one around it, with the clearance (checked by `planned`).
     let around = planned(&p);
     assert!(around.duration_s() > direct.duration_s());
-    assert!((leg_time(&p).unwrap() - around.duration_s()).abs() < 1e-9);
+    // leg_time prices the leg at the clearance, without the tracking margin.
+    let at_clearance = plan_with(&p, &at_clearance()).unwrap();
+    assert!((leg_time(&p).unwrap() - at_clearance.duration_s()).abs() < 1e-9);
+    // With the margin (TRACKING_MARGIN_M: the ends have 8.5 m of room, 9 m from the pier's
+    // surface less its 0.5 m clearance) the leg keeps it: its least distance to the pier's
+    // surface is the clearance plus the margin (to 1e-6 m, above the check's 1e-7 m), and the
+    // leg at the clearance comes nearer.
+    let margin = p.tracking_margin_m();
+    assert!(margin > 0.0);
+    let least = |t: &Trajectory| {
+        t.samples
+            .iter()
+            .map(|s| pier.items[0].shape.distance(&s.position_m))
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(least(&around) >= 0.5 + margin - 1e-6, "{}", least(&around));
+    assert!(
+        least(&at_clearance) < 0.5 + margin,
+        "{}",
+        least(&at_clearance)
+    );
+}
+
+/// The generator's options without the tracking margin: the leg `leg_time` prices.
+fn at_clearance() -> Options {
+    Options {
+        tracking_margin: false,
+        ..Options::default()
+    }
 }
 
 #[test]
@@ -560,9 +588,11 @@ fn bridge_pairs_are_verified_and_the_blocked_ones_counted() {
                         panic!("{} -> {}: {v}", a.name, b.name);
                     }
                     let t = leg_time(&p).unwrap();
-                    // The same leg: the last sample's time is the sum leg_time computes.
+                    // The same leg at the clearance (no tracking margin): the last sample's
+                    // time is the sum leg_time computes.
+                    let at_clearance = plan_with(&p, &at_clearance()).unwrap();
                     assert!(
-                        (t - traj.duration_s()).abs() < 1e-9,
+                        (t - at_clearance.duration_s()).abs() < 1e-9,
                         "{} -> {}",
                         a.name,
                         b.name

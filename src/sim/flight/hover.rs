@@ -134,8 +134,9 @@ pub(super) fn acquire(
 /// few seconds).
 pub const STOP_WITHIN_S: f64 = 10.0;
 
-/// Stops the vehicle where it is: holds `position_m` at its current yaw from `*t` until it is
-/// slower than [`ACQUIRED_SPEED_MPS`], for at most [`STOP_WITHIN_S`]; `*t` is advanced.
+/// Stops the vehicle where it is: holds `position_m` (moved out of the obstacles' clearance by
+/// [`clear_of`]) at its current yaw from `*t` until it is slower than [`ACQUIRED_SPEED_MPS`], for
+/// at most [`STOP_WITHIN_S`]; `*t` is advanced.
 pub(super) fn stop(
     ctx: &mut Context,
     v: &mut Vehicle,
@@ -145,8 +146,99 @@ pub(super) fn stop(
 ) -> Result<(), FlightError> {
     let until = *t + STOP_WITHIN_S;
     let yaw_rad = v.yaw_rad();
+    let position_m = clear_of(&ctx.mission.obstacles, position_m);
     while *t < until && ctx.measure(v, *t).ground_velocity_mps.norm() > ACQUIRED_SPEED_MPS {
         hold_step(ctx, v, tour, t, position_m, yaw_rad)?;
     }
     Ok(())
+}
+
+/// `p` moved straight away from the obstacles it is nearer than the clearance plus the planners'
+/// tracking margin (`plan::TRACKING_MARGIN_M`) out to that distance: where a stop holds. A
+/// vehicle stopped at its own position near a wall brakes into it (from 4 m/s the hold's loops
+/// overshoot about a metre); held away from the wall, it brakes clear of it. The direction is the
+/// distance's gradient by central differences (1 cm; the distance is 1-Lipschitz and smooth
+/// outside the solid's edges); a few passes settle a point between two obstacles, and a point
+/// inside a solid (no gradient) is left where it is.
+pub(super) fn clear_of(obstacles: &crate::ir::Obstacles, mut p: Vector3<f64>) -> Vector3<f64> {
+    let need = obstacles.clearance_m + crate::plan::TRACKING_MARGIN_M;
+    for _ in 0..4 {
+        let Some((d, shape)) = obstacles
+            .items
+            .iter()
+            .map(|o| (o.shape.distance(&p), &o.shape))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+        else {
+            return p;
+        };
+        if d >= need {
+            return p;
+        }
+        let h = 0.01;
+        let grad = Vector3::from_fn(|i, _| {
+            let e = Vector3::from_fn(|j, _| if i == j { h } else { 0.0 });
+            shape.distance(&(p + e)) - shape.distance(&(p - e))
+        });
+        if grad.norm() < 1e-9 {
+            return p;
+        }
+        p += grad.normalize() * (need - d);
+    }
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clear_of;
+    use crate::ir::{Obstacle, Obstacles, Shape};
+    use nalgebra::Vector3;
+
+    fn wall_and_deck() -> Obstacles {
+        Obstacles {
+            clearance_m: 2.0,
+            items: vec![
+                Obstacle {
+                    name: "wall".into(),
+                    shape: Shape::Box(crate::ir::Aabb {
+                        min_m: Vector3::new(0.0, -50.0, 0.0),
+                        max_m: Vector3::new(1.0, 50.0, 30.0),
+                    }),
+                    span: Default::default(),
+                },
+                Obstacle {
+                    name: "deck".into(),
+                    shape: Shape::Box(crate::ir::Aabb {
+                        min_m: Vector3::new(-50.0, -50.0, 20.0),
+                        max_m: Vector3::new(50.0, 50.0, 21.0),
+                    }),
+                    span: Default::default(),
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn a_stop_near_a_wall_holds_clear_of_it_and_a_clear_one_where_it_is() {
+        let o = wall_and_deck();
+        let need = o.clearance_m + crate::plan::TRACKING_MARGIN_M;
+        let least = |p: &Vector3<f64>| {
+            o.items
+                .iter()
+                .map(|i| i.shape.distance(p))
+                .fold(f64::INFINITY, f64::min)
+        };
+        // 0.5 m off the wall's face (x = 1): moved along +x only, to the needed distance
+        // (the gradient by differences is exact on a face: 1e-9).
+        let p = clear_of(&o, Vector3::new(1.5, 3.0, 10.0));
+        assert!(
+            (p - Vector3::new(1.0 + need, 3.0, 10.0)).norm() < 1e-9,
+            "{p}"
+        );
+        // In the corner under the deck and by the wall: clear of both after the passes.
+        let q = clear_of(&o, Vector3::new(1.5, 3.0, 19.0));
+        assert!(least(&q) >= need - 1e-6, "{q}: {}", least(&q));
+        // Clear already: unchanged.
+        let r = Vector3::new(10.0, 0.0, 5.0);
+        assert_eq!(clear_of(&o, r), r);
+    }
 }
