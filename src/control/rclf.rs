@@ -252,6 +252,34 @@ pub enum MinNormStep {
 /// lowered the chatter figure by a third: what remains is not the layer's (docs/control.md).
 pub const BOUNDARY_LAYER_M: f64 = 0.03;
 
+/// Time constant of the smooth law's sliding layer, s: within it the scaled step is
+/// `w^ = -g^ / delta` instead of the unit vector `-g^ / |g^|`, and `delta` is set so that no
+/// mode of `g^` decays faster than this ([`sliding_layer`]). Any control period up to half of it
+/// then decays `g^` without changing its sign from one period to the next: the step's bang-bang
+/// flip at `g^ = 0` is gone. 0.2 s is faster than every closed-loop pole of the thesis's gains
+/// (-0.25 to -1.06 /s, docs/control.md) and twice the slowest control period we fly (0.1 s).
+pub const SLIDING_LAYER_S: f64 = 0.2;
+
+/// `delta`, the width of the sliding layer on `g^ = D psi1` (`D = diag(u_max)`, psi1 the
+/// gradient of L in (gamma, chi, V)). Inside the layer `v = D w^ = -D^2 psi1 / delta`, and since
+/// the controls are the rates of (gamma, chi, V), `d(g^)/dt = -(D P_uu D) g^ / delta` plus the
+/// drift (P_uu the (gamma, chi, V) block of P; the heading frame's rotation leaves it alone): a
+/// boundary layer on the sliding variable psi1 (Slotine & Li, *Applied Nonlinear Control*,
+/// 1991, 7.2), whose width they set by the bandwidth the loop can carry. Here `delta =`
+/// [`SLIDING_LAYER_S`] `|D P_uu D|_F`: the Frobenius norm bounds the largest eigenvalue, so every
+/// mode decays at most at `1 / SLIDING_LAYER_S`, and a forward-Euler period `h` multiplies it by
+/// `1 - h lambda / delta >= 1 - h / SLIDING_LAYER_S > 0`.
+fn sliding_layer(p: &SMatrix<f64, 6, 6>, scale: &Vector3<f64>) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            let d = scale[i] * p[(3 + i, 3 + j)] * scale[j];
+            sum += d * d;
+        }
+    }
+    SLIDING_LAYER_S * sum.sqrt()
+}
+
 /// The frame the position error is measured in by L.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ErrorFrame {
@@ -334,13 +362,15 @@ impl KinematicRclf {
                     }
                 }
                 MinNormStep::Smooth => {
-                    // The min-norm step in the bound-scaled controls, cut to the unit ball.
+                    // The min-norm step in the bound-scaled controls, cut to the unit ball,
+                    // and linear in g^ within the sliding layer |g^| < delta (module doc).
                     let scale = Vector3::from(u_max(&self.limits));
                     let g = g_u.component_mul(&scale);
                     let norm2 = g.norm_squared();
                     if norm2 > f64::MIN_POSITIVE {
                         let norm = norm2.sqrt();
-                        let w = g * (-(psi0 / norm).min(1.0) / norm);
+                        let delta = sliding_layer(&point.p, &scale);
+                        let w = g * -(psi0 / norm2).min(1.0 / norm.max(delta));
                         w.component_mul(&scale)
                     } else {
                         Vector3::zeros()

@@ -12,6 +12,7 @@ use missionc::control::synthesis::kinematic_law;
 use missionc::ir::{Mission, Task};
 use missionc::model::kinematic::{Kinematic, RateLimits};
 use missionc::plan::track::TrackReference;
+use missionc::sim::flight::WIND_ESTIMATE_S;
 use missionc::sim::{simulate, Method, Settings, Trace};
 use missionc::wind::WindField;
 use nalgebra::{SVector, Vector3};
@@ -36,6 +37,21 @@ fn mission(source: &str) -> Mission {
 const STEPS_S: [f64; 4] = [0.01, 0.02, 0.05, 0.1];
 
 fn fly(mission: &Mission, step_s: f64) -> Flight {
+    fly_told(mission, step_s, Told::Forecast)
+}
+
+/// The wind the law is told.
+#[derive(Clone, Copy, PartialEq)]
+enum Told {
+    /// The forecast at the vehicle (the thesis's runs).
+    Forecast,
+    /// The product's wind estimate, as `sim::flight` makes it: the wind at the vehicle (its
+    /// ground velocity less its air velocity, measured exactly here) through a first-order
+    /// filter of time constant `WIND_ESTIMATE_S`, started at the forecast.
+    Estimate,
+}
+
+fn fly_told(mission: &Mission, step_s: f64, told: Told) -> Flight {
     let Task::Track(track) = &mission.task else {
         panic!("a track mission")
     };
@@ -62,12 +78,24 @@ fn fly(mission: &Mission, step_s: f64) -> Flight {
     };
     let mut trace = Trace::for_run(&settings);
     let active = RefCell::new(Vec::new());
-    // The law is told the forecast at the vehicle, not the gusts.
-    let controller = |t: f64, x: &SVector<f64, 6>| match law.control(
-        x,
-        &reference.at(t),
-        &field.forecast(t, &Vector3::new(x[0], x[1], x[2])),
-    ) {
+    // The law is told the forecast at the vehicle, not the gusts (or the estimate).
+    let estimate = RefCell::new(None::<Vector3<f64>>);
+    let controller = |t: f64, x: &SVector<f64, 6>| {
+        let p = Vector3::new(x[0], x[1], x[2]);
+        let known = match told {
+            Told::Forecast => field.forecast(t, &p),
+            Told::Estimate => {
+                let mut e = estimate.borrow_mut();
+                let w = e.map_or(field.forecast(t, &p), |w| {
+                    w + (field.truth(t, &p) - w) * (step_s / WIND_ESTIMATE_S).min(1.0)
+                });
+                *e = Some(w);
+                w
+            }
+        };
+        law.control(x, &reference.at(t), &known)
+    };
+    let controller = |t: f64, x: &SVector<f64, 6>| match controller(t, x) {
         Some(out) => {
             active.borrow_mut().push((t, out.active));
             out.control
@@ -327,14 +355,49 @@ fn both_scenarios_in_the_product_mode() {
         percent(turn),
         percent(g2)
     );
-    // Measured 0.31, 0.48, 1.51 % and 2.18, 0.72, 0.14 %, as the thesis mode's: its bounds.
+    // Measured 0.33, 0.50, 1.51 % and 2.19, 0.79, 0.14 %, as the thesis mode's: its bounds.
     assert!(turn.iter().all(|e| *e < 0.02), "{}", percent(turn));
     assert!(
         g2[0] < 0.025 && g2[1] < 0.02 && g2[2] < 0.02,
         "{}",
         percent(g2)
     );
+    // As the product flies: told its wind estimate. The gusts are no longer unknown to the law
+    // after the filter's second: the quasi-static error of the sliding surface under G2 (the one
+    // figure of issue 4 above 2 %, docs/control.md) goes.
+    let f = fly_told(&line, 0.05, Told::Estimate);
+    let gusts = relative_errors(&f, 400.0, 1200.0);
+    let f = fly_told(&curved, 0.05, Told::Estimate);
+    let (turn_e, g2_e) = (
+        relative_errors(&f, 100.0, 600.0),
+        relative_errors(&f, 700.0, 1200.0),
+    );
+    eprintln!(
+        "product law told its wind estimate, 0.05 s: line 400-1200 s {}; curved 100-600 s {}, 700-1200 s {}",
+        percent(gusts),
+        percent(turn_e),
+        percent(g2_e)
+    );
+    // Bounds: the measured figures with a margin of about a quarter (docs/control.md).
+    assert!(
+        gusts.iter().all(|e| *e < ESTIMATE_LINE),
+        "{}",
+        percent(gusts)
+    );
+    assert!(
+        turn_e.iter().all(|e| *e < ESTIMATE_TURN),
+        "{}",
+        percent(turn_e)
+    );
+    assert!(g2_e.iter().all(|e| *e < ESTIMATE_G2), "{}", percent(g2_e));
 }
+
+// Measured (2026-12-22): line under the gusts 0.094 / 0.055 / 0.048 %; curved 100-600 s
+// 0.057 / 0.066 / 0.101 %, under G2 0.183 / 0.207 / 0.012 % (the thesis: 0.5 / 0.22 / 0.75 %
+// and x 1.5 %, y 0.55 % under G2).
+const ESTIMATE_LINE: f64 = 0.0012;
+const ESTIMATE_TURN: f64 = 0.0013;
+const ESTIMATE_G2: f64 = 0.0026;
 
 /// The four segments of thesis 4.5.1 through the way-configurations of Table 4.4 (the
 /// waypoints of `missions/airship.mission`): between two configurations with the same heading a

@@ -294,10 +294,10 @@ fn a_planar_schedule_solves_the_planar_riccati_equation() {
 /// `psi1` is small and its direction changes from one control period to the next, the thesis's
 /// step flips a rate between its bounds for an error change of a millimetre; the smooth step's
 /// change is of the same order as the error's (continuity). Where the min-norm step asks for
-/// little it is the min-norm step, and it never asks for more than the bounds in
-/// the scaled norm.
+/// little it is the linear step of its sliding layer, and it never asks for more than the
+/// bounds in the scaled norm.
 #[test]
-fn the_smooth_step_is_continuous_and_bounded_and_min_norm_where_it_asks_little() {
+fn the_smooth_step_is_continuous_and_bounded_and_linear_in_its_layer() {
     let thesis = law(&[(0.0, 0.0, 10.0)], 1e4);
     let smooth = KinematicRclf {
         step: MinNormStep::Smooth,
@@ -334,10 +334,11 @@ fn the_smooth_step_is_continuous_and_bounded_and_min_norm_where_it_asks_little()
             .sqrt();
         assert!(scaled <= 1.0 + 1e-9, "dy {dy}: {u:?}");
     }
-    // A small speed error (M weighs it by 1e6, so psi0 = phi_v is small only for a small
-    // error): where the min-norm step asks for under half the bound, the smooth one is the
-    // same step (a single control: the bound-scaled metric changes nothing), up to rounding
-    // (no wind bound: the boundary layer changes psi0, this compares the steps at one psi0).
+    // A small speed error, no wind bound (so psi0 = phi_v = M66 dv^2, M66 = 1e6). The
+    // min-norm step asks V' = -psi0 / psi1 = -M66 dv / P66: a decay of the speed error at
+    // M66 / P66 ~ 300 /s. The smooth step is inside its sliding layer there (|g^| = u_max P66 dv
+    // is far below delta for these errors), where it is the linear step of the layer,
+    // `V' = -u_max^2 P66 dv / delta`: the same sign, a decay at most 1 / SLIDING_LAYER_S.
     let (thesis, smooth) = (
         KinematicRclf {
             wind_bound_mps: 0.0,
@@ -348,16 +349,90 @@ fn the_smooth_step_is_continuous_and_bounded_and_min_norm_where_it_asks_little()
             ..smooth
         },
     );
-    let (m, s) = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6]
-        .iter()
-        .map(|dv| {
-            let x = SVector::<f64, 6>::new(0.0, 0.0, 0.0, 0.0, 0.0, 10.0 + dv);
-            (
-                thesis.control(&x, &r, &calm).unwrap().control,
-                smooth.control(&x, &r, &calm).unwrap().control,
-            )
-        })
-        .find(|(m, _)| m[2] != 0.0 && m[2].abs() < 0.5 * 1.25)
-        .expect("a speed error the min-norm step corrects below the bound");
-    assert!((s[2] - m[2]).abs() <= 1e-12 * m[2].abs(), "{m:?} {s:?}");
+    let p = smooth.schedule.points[0].p;
+    let delta = sliding_layer(&p, &Vector3::from(u_max));
+    for dv in [1e-2, 1e-3, 1e-4] {
+        let x = SVector::<f64, 6>::new(0.0, 0.0, 0.0, 0.0, 0.0, 10.0 + dv);
+        let m = thesis.control(&x, &r, &calm).unwrap().control;
+        let s = smooth.control(&x, &r, &calm).unwrap().control;
+        // The error as the state holds it (10 + dv rounds dv to ~1e-15 absolute).
+        let dv = x[5] - 10.0;
+        let g = u_max[2] * p[(5, 5)] * dv;
+        assert!(g < delta, "dv {dv}: |g^| {g} delta {delta}");
+        let layer = -u_max[2] * u_max[2] * p[(5, 5)] * dv / delta;
+        // Rounding of the few operations in each (1e-12 relative).
+        assert!((s[2] - layer).abs() <= 1e-12 * layer.abs(), "{s:?} {layer}");
+        assert!(s[2] * m[2] > 0.0 && s[2].abs() < m[2].abs(), "{m:?} {s:?}");
+        // Its decay rate, -V' / dv, at most 1 / SLIDING_LAYER_S.
+        assert!(-s[2] / dv <= 1.0 / SLIDING_LAYER_S + 1e-9, "{s:?}");
+    }
+}
+
+/// Sign changes of a sequence, counting only swings from beyond `threshold` on one side to
+/// beyond it on the other (as the flight report's chatter figure does).
+fn sign_changes(values: &[f64], threshold: f64) -> usize {
+    let mut last = 0.0f64;
+    let mut changes = 0;
+    for &v in values {
+        if v.abs() >= threshold {
+            if last != 0.0 && v.signum() != last {
+                changes += 1;
+            }
+            last = v.signum();
+        }
+    }
+    changes
+}
+
+/// The sampled closed loop on a line, from 2 m off the track: the thesis's step chatters (its
+/// turn rate flips between its bounds at the control period once the vehicle slides along
+/// `psi1 = 0`), the smooth step's sliding layer does not (`SLIDING_LAYER_S`): its commands
+/// change sign a few times while the error closes, then hold. Both reach the track. Flown at
+/// the 0.05 s period of the simulated point mass, in calm air, forward Euler at the period
+/// (the zero-order hold of the law; the error it adds is of the order of the period).
+#[test]
+fn the_smooth_step_does_not_chatter_in_the_sampled_loop() {
+    let thesis = law(&[(0.0, 0.0, 10.0)], 1e4);
+    let smooth = KinematicRclf {
+        step: MinNormStep::Smooth,
+        ..thesis.clone()
+    };
+    let model = Kinematic {
+        limits: table_4_1(),
+    };
+    let calm = Vector3::zeros();
+    let fly = |l: &KinematicRclf| {
+        let h = 0.05;
+        let mut x = SVector::<f64, 6>::new(0.0, 2.0, 0.0, 0.0, 0.0, 10.0);
+        let mut turn = Vec::new();
+        let mut climb = Vec::new();
+        for k in 0..1200 {
+            let t = k as f64 * h;
+            let r = line_reference(t, 0.0, 0.0, 10.0);
+            let u = l.control(&x, &r, &calm).expect("one point").control;
+            turn.push(u[1]);
+            climb.push(u[0]);
+            x += model.derivative(&x, &model.saturate(&u), &WindSample::calm()) * h;
+        }
+        let end = line_reference(1200.0 * h, 0.0, 0.0, 10.0).state;
+        let error = (x.fixed_rows::<3>(0) - end.fixed_rows::<3>(0)).norm();
+        // The chatter figure's threshold: a tenth of each bound.
+        let limits = table_4_1();
+        let changes = sign_changes(&turn, 0.1 * limits.turn_rate_radps.1)
+            + sign_changes(&climb, 0.1 * limits.climb_rate_radps.1);
+        (changes, error)
+    };
+    let (thesis_changes, thesis_error) = fly(&thesis);
+    let (smooth_changes, smooth_error) = fly(&smooth);
+    // 60 s at 20 Hz: the thesis's flips are counted in the hundreds.
+    assert!(
+        thesis_changes > 100,
+        "thesis: {thesis_changes} sign changes"
+    );
+    assert!(smooth_changes <= 6, "smooth: {smooth_changes} sign changes");
+    // Both on the track within a decimetre after a minute (from 2 m off).
+    assert!(
+        thesis_error < 0.1 && smooth_error < 0.1,
+        "{thesis_error} {smooth_error}"
+    );
 }
