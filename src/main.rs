@@ -33,12 +33,13 @@ enum Command {
         deny_warnings: bool,
     },
     /// Compile a mission into its reference plan with controller gains (JSON, QGroundControl,
-    /// GeoJSON or CSV).
+    /// ArduPilot waypoints, KML, GeoJSON or CSV).
     Plan {
         /// The .mission file.
         file: PathBuf,
         /// Write the plan here (atomically: a temporary file renamed into place) instead of
-        /// standard output; `--format qgc` with several tours writes OUT-tour1.plan, ...
+        /// standard output; `--format qgc|waypoints` with several tours writes OUT-tour1.plan,
+        /// ... (OUT's extension, or the format's).
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Output format.
@@ -106,6 +107,11 @@ enum PlanFormat {
     Json,
     /// QGroundControl .plan files, one per tour (needs `origin`; several tours need -o).
     Qgc,
+    /// ArduPilot / Mission Planner waypoint files (QGC WPL 110), one per tour (needs
+    /// `origin`; several tours need -o).
+    Waypoints,
+    /// A KML document of the paths, points and obstacles, for Google Earth (needs `origin`).
+    Kml,
     /// A GeoJSON feature collection of the nodes and legs (needs `origin`).
     Geojson,
     /// The samples, one row each.

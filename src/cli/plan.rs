@@ -5,7 +5,7 @@ use super::{checked, color, output::write_atomic_all, Checked, EXIT_ERRORS, EXIT
 use crate::PlanFormat;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use missionc::diagnostic::render_diagnostic;
-use missionc::emit::Format;
+use missionc::emit::{EmitError, Format};
 use missionc::plan::{Progress, Stage};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -36,6 +36,8 @@ pub fn plan(file: &Path, output: Option<&Path>, format: PlanFormat) -> ExitCode 
     let format = match format {
         PlanFormat::Json => Format::Json,
         PlanFormat::Qgc => Format::Qgc,
+        PlanFormat::Waypoints => Format::Waypoints,
+        PlanFormat::Kml => Format::Kml,
         PlanFormat::Geojson => Format::GeoJson,
         PlanFormat::Csv => Format::Csv,
     };
@@ -50,8 +52,9 @@ pub fn plan(file: &Path, output: Option<&Path>, format: PlanFormat) -> ExitCode 
         None => {
             let [text] = texts.as_slice() else {
                 eprintln!(
-                    "error: the plan has {} tours, one QGroundControl file each: give `-o OUT` (writes OUT-tour1.plan, ...)",
-                    texts.len()
+                    "error: the plan has {} tours, one file each: give `-o OUT` (writes OUT-tour1.{}, ...)",
+                    texts.len(),
+                    extension(format)
                 );
                 return ExitCode::from(EXIT_USAGE);
             };
@@ -61,14 +64,18 @@ pub fn plan(file: &Path, output: Option<&Path>, format: PlanFormat) -> ExitCode 
             }
         }
         Some(path) => {
-            let paths = output_paths(path, texts.len());
+            let paths = output_paths(path, texts.len(), extension(format));
             let files: Vec<(&Path, &[u8])> = paths
                 .iter()
                 .map(PathBuf::as_path)
                 .zip(texts.iter().map(|t| t.as_bytes()))
                 .collect();
             if let Err((p, e)) = write_atomic_all(&files) {
-                eprintln!("error: cannot write {}: {e}", p.display());
+                let e = EmitError::Write {
+                    path: p.display().to_string(),
+                    reason: e.to_string(),
+                };
+                eprint!("{}", render_diagnostic(&name, &source, e, color()));
                 return ExitCode::from(EXIT_USAGE);
             }
         }
@@ -76,9 +83,21 @@ pub fn plan(file: &Path, output: Option<&Path>, format: PlanFormat) -> ExitCode 
     ExitCode::SUCCESS
 }
 
-/// One file: OUT itself. Several (QGroundControl, one per tour): OUT's stem, `-tour<k>`
-/// (1-based), OUT's extension or `.plan`: `-o flight.plan` gives `flight-tour1.plan`, ...
-pub fn output_paths(out: &Path, count: usize) -> Vec<PathBuf> {
+/// The extension of a format's files when OUT has none.
+fn extension(format: Format) -> &'static str {
+    match format {
+        Format::Json => "json",
+        Format::Qgc => "plan",
+        Format::Waypoints => "waypoints",
+        Format::Kml => "kml",
+        Format::GeoJson => "geojson",
+        Format::Csv => "csv",
+    }
+}
+
+/// One file: OUT itself. Several (one per tour): OUT's stem, `-tour<k>` (1-based), OUT's
+/// extension or `default_ext`: `-o flight.plan` gives `flight-tour1.plan`, ...
+pub fn output_paths(out: &Path, count: usize, default_ext: &str) -> Vec<PathBuf> {
     if count == 1 {
         return vec![out.to_path_buf()];
     }
@@ -89,7 +108,7 @@ pub fn output_paths(out: &Path, count: usize) -> Vec<PathBuf> {
     let ext = out
         .extension()
         .map(|e| e.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "plan".into());
+        .unwrap_or_else(|| default_ext.into());
     (1..=count)
         .map(|k| out.with_file_name(format!("{stem}-tour{k}.{ext}")))
         .collect()
@@ -138,19 +157,23 @@ mod tests {
     #[test]
     fn one_file_is_out_several_are_numbered_tours() {
         assert_eq!(
-            output_paths(Path::new("out/flight.plan"), 1),
+            output_paths(Path::new("out/flight.plan"), 1, "plan"),
             vec![PathBuf::from("out/flight.plan")]
         );
         assert_eq!(
-            output_paths(Path::new("out/flight.plan"), 2),
+            output_paths(Path::new("out/flight.plan"), 2, "plan"),
             vec![
                 PathBuf::from("out/flight-tour1.plan"),
                 PathBuf::from("out/flight-tour2.plan")
             ]
         );
         assert_eq!(
-            output_paths(Path::new("flight"), 2)[1],
+            output_paths(Path::new("flight"), 2, "plan")[1],
             PathBuf::from("flight-tour2.plan")
+        );
+        assert_eq!(
+            output_paths(Path::new("out/flight"), 2, "waypoints")[0],
+            PathBuf::from("out/flight-tour1.waypoints")
         );
     }
 }

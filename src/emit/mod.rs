@@ -2,10 +2,11 @@
 //!
 //! - [`json`]: the `missionc.plan/1` JSON document (`docs/plan-format.md`), whose types are
 //!   also the source of its JSON Schema ([`schema`]) and of [`read_plan`] ([`read`]);
-//! - [`qgc`]: QGroundControl `.plan` files, one per tour; [`geojson`]: an RFC 7946 feature
-//!   collection; [`csv`]: the samples, one row each; the first two need the mission's `origin`,
-//!   converted by [`geodesy`] (WGS-84), and QGroundControl's waypoints are the trajectory
-//!   decimated by [`decimate`].
+//! - [`qgc`]: QGroundControl `.plan` files, one per tour; [`waypoints`]: ArduPilot "QGC WPL
+//!   110" files, one per tour; [`kml`]: a KML 2.2 document of the paths, points and obstacles;
+//!   [`geojson`]: an RFC 7946 feature collection; [`csv`]: the samples, one row each. All but
+//!   the last need the mission's `origin`, converted by [`geodesy`] (WGS-84); the two mission
+//!   formats fly the waypoints of [`tour`]: the trajectory decimated by [`decimate`].
 //!
 //! Writers never produce a non-finite number (serde_json would silently write `null`): every
 //! number passes through [`json::Real`], whose serialisation fails on NaN and infinity, or is
@@ -16,9 +17,12 @@ pub mod decimate;
 pub mod geodesy;
 pub mod geojson;
 pub mod json;
+pub mod kml;
 pub mod qgc;
 pub mod read;
 pub mod schema;
+pub mod tour;
+pub mod waypoints;
 
 pub use read::read_plan;
 
@@ -53,16 +57,17 @@ pub enum EmitError {
         #[label("this mission has no `origin`")]
         span: SourceSpan,
     },
-    #[error("`--format qgc` writes tours of waypoints; a track mission has none (its reference is flown in time, which a waypoint list cannot carry)")]
+    #[error("`--format {format}` writes tours of waypoints; a track mission has none (its reference is flown in time, which a waypoint list cannot carry)")]
     #[diagnostic(
         code(emit::qgc_track),
-        help("write the reference with `--format csv` or `--format geojson`, or the whole plan with `--format json`")
+        help("write the reference with `--format csv`, `--format geojson` or `--format kml`, or the whole plan with `--format json`")
     )]
     QgcTrack {
+        format: &'static str,
         #[label("a track mission")]
         span: SourceSpan,
     },
-    #[error("tour {tour}: the first waypoint is {altitude_m:.2} m above the base; QGroundControl's take-off needs a positive altitude")]
+    #[error("tour {tour}: the first waypoint is {altitude_m:.2} m above the base; the take-off needs a positive altitude")]
     #[diagnostic(
         code(emit::takeoff_altitude),
         help("the take-off climbs vertically over the base to the first waypoint's altitude: put the points above the base")
@@ -73,6 +78,12 @@ pub enum EmitError {
         #[label("the base")]
         span: SourceSpan,
     },
+    #[error("cannot write {path}: {reason}")]
+    #[diagnostic(
+        code(emit::write),
+        help("`-o` names a file in an existing folder you may write to (several tours: OUT's stem, `-tour1`, ... and OUT's extension, beside it)")
+    )]
+    Write { path: String, reason: String },
     #[error("the plan is not JSON: {message}")]
     #[diagnostic(
         code(emit::not_json),
@@ -127,18 +138,24 @@ pub enum Format {
     Json,
     /// QGroundControl `.plan` files, one per tour.
     Qgc,
+    /// ArduPilot "QGC WPL 110" waypoint files, one per tour.
+    Waypoints,
+    /// A KML 2.2 document: the paths, points and obstacles in 3D.
+    Kml,
     /// An RFC 7946 feature collection.
     GeoJson,
     /// The samples, one row each.
     Csv,
 }
 
-/// The plan in `format`: one text per output file (several only for [`Format::Qgc`] with
-/// several tours, in tour order). The same plan always gives the same bytes.
+/// The plan in `format`: one text per output file (several only for [`Format::Qgc`] and
+/// [`Format::Waypoints`] with several tours, in tour order). The same plan always gives the same bytes.
 pub fn emit(plan: &Plan, mission: &Mission, format: Format) -> Result<Vec<String>, EmitError> {
     match format {
         Format::Json => plan_json(plan).map(|t| vec![t]),
         Format::Qgc => qgc::plan_qgc(plan, mission),
+        Format::Waypoints => waypoints::plan_waypoints(plan, mission),
+        Format::Kml => kml::plan_kml(plan, mission).map(|t| vec![t]),
         Format::GeoJson => geojson::plan_geojson(plan, mission).map(|t| vec![t]),
         Format::Csv => csv::plan_csv(plan).map(|t| vec![t]),
     }

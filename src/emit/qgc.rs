@@ -4,9 +4,9 @@
 //!
 //! Items of a tour, all `SimpleItem`s numbered from 1 (`doJumpId`), `autoContinue: true`:
 //! 1. `MAV_CMD_NAV_TAKEOFF` (22) over the base, climbing to the first waypoint's altitude;
-//! 2. `MAV_CMD_NAV_WAYPOINT` (16) at each kept sample of the legs: the planned trajectory
-//!    decimated ([`super::decimate`]) so that the straight lines between waypoints stay within
-//!    [`tolerance_m`] of the planned samples; the heading of the sample is the waypoint's yaw;
+//! 2. `MAV_CMD_NAV_WAYPOINT` (16) at each waypoint of the tour ([`super::tour`]: the planned
+//!    trajectory decimated so that the straight lines between waypoints stay within
+//!    [`super::tour::tolerance_m`] of the planned samples); the sample's heading is its yaw;
 //! 3. at an inspection point with a dwell, its waypoint and then `MAV_CMD_NAV_LOITER_TIME` (19)
 //!    for the dwell (the waypoint carries the point's heading, which the loiter keeps);
 //! 4. a tour that ends at the base (inspection missions) ends with
@@ -19,12 +19,12 @@
 //! `AMSLAltAboveTerrain` the item's altitude in that reference. The return to launch has no
 //! position (`MAV_FRAME_MISSION`, 2, all parameters 0).
 
-use super::geodesy::{enu_to_geodetic, Geodetic};
+use super::geodesy::Geodetic;
 use super::json::{pretty, Real};
-use super::{decimate, mission_head, origin_of, EmitError};
+use super::tour::{compass_deg, flight, origin_for, Flight};
+use super::EmitError;
 use crate::ir::{Mission, VehicleKind};
 use crate::plan::compile::{NodeRole, Plan, Tour};
-use nalgebra::Vector3;
 use serde::Serialize;
 
 const MAV_CMD_NAV_WAYPOINT: u16 = 16;
@@ -104,100 +104,26 @@ struct Altitude {
     mode: u8,
 }
 
-/// How far the straight lines between waypoints may stray from the planned samples: half the
-/// smaller of the obstacle clearance (so they keep at least half of it) and the supervision's
-/// position tolerance (so that flying them does not by itself trigger a re-plan).
-pub fn tolerance_m(mission: &Mission) -> f64 {
-    let position = mission.supervision.position_tolerance_m;
-    let clearance = mission.obstacles.clearance_m;
-    0.5 * if clearance > 0.0 {
-        clearance.min(position)
-    } else {
-        position
-    }
-}
-
-/// Compass yaw (degrees clockwise from north, in `[0, 360)`) of an ENU heading (radians
-/// from east toward north).
-fn compass_deg(heading_rad: f64) -> f64 {
-    (90.0 - heading_rad.to_degrees()).rem_euclid(360.0)
-}
-
 /// One `.plan` text per tour, in tour order.
 pub fn plan_qgc(plan: &Plan, mission: &Mission) -> Result<Vec<String>, EmitError> {
-    let origin = Geodetic::from(origin_of(mission, "qgc")?);
-    // The decimation would silently drop a NaN sample.
-    super::json::check_finite(plan)?;
-    if plan.reference.is_some() {
-        return Err(EmitError::QgcTrack {
-            span: mission_head(mission),
-        });
-    }
+    let origin = origin_for(plan, mission, "qgc")?;
     plan.tours
         .iter()
         .enumerate()
-        .map(|(k, tour)| pretty(&tour_file(plan, mission, &origin, k + 1, tour)?))
+        .map(|(k, tour)| {
+            let flight = flight(plan, mission, &origin, k + 1, tour)?;
+            pretty(&tour_file(plan, mission, &flight, tour))
+        })
         .collect()
 }
 
-/// A waypoint before it is an item: where, facing where, and what happens there.
-struct Stop {
-    position_m: Vector3<f64>,
-    heading_rad: f64,
-    /// The node reached here, if any.
-    node: Option<usize>,
-}
-
-fn stops(plan: &Plan, tour: &Tour, tolerance_m: f64) -> Vec<Stop> {
-    let mut out = Vec::new();
-    for leg in &tour.legs {
-        let s = &leg.trajectory.samples;
-        let points: Vec<Vector3<f64>> = s.iter().map(|x| x.position_m).collect();
-        let kept = decimate::simplify(&points, tolerance_m);
-        // The first sample of a leg is where the previous one ended (or the base).
-        for &i in kept.iter().skip(1) {
-            let arrival = i + 1 == s.len();
-            out.push(Stop {
-                position_m: s[i].position_m,
-                heading_rad: if arrival {
-                    plan.nodes[leg.to].config.heading_rad
-                } else {
-                    s[i].heading_rad
-                },
-                node: arrival.then_some(leg.to),
-            });
-        }
-    }
-    out
-}
-
-fn tour_file(
-    plan: &Plan,
-    mission: &Mission,
-    origin: &Geodetic,
-    number: usize,
-    tour: &Tour,
-) -> Result<PlanFile, EmitError> {
-    let base = &plan.nodes[tour.nodes[0]];
-    let home = enu_to_geodetic(origin, &base.config.position_m);
-    let stops = stops(plan, tour, tolerance_m(mission));
-    let place = |p: &Vector3<f64>| {
-        let g = enu_to_geodetic(origin, p);
-        (g, g.height_m - home.height_m)
-    };
-    // Judged in the local frame: on the ellipsoid, a point of the base's tangent plane is higher
-    // than the base by d^2 / 2R (0.8 mm at 100 m), which is no altitude to take off to.
-    let climb_m = stops
-        .first()
-        .map_or(0.0, |s| s.position_m.z - base.config.position_m.z);
-    let first_altitude = stops.first().map_or(0.0, |s| place(&s.position_m).1);
-    if climb_m <= 0.0 {
-        return Err(EmitError::TakeoffAltitude {
-            tour: number,
-            altitude_m: climb_m,
-            span: mission.base.span.into(),
-        });
-    }
+fn tour_file(plan: &Plan, mission: &Mission, flight: &Flight, tour: &Tour) -> PlanFile {
+    let Flight {
+        base,
+        home,
+        takeoff_m: first_altitude,
+        ref stops,
+    } = *flight;
     let mut items = Vec::new();
     let mut push = |command: u16, frame: u8, params: [f64; 7], altitude: Option<(f64, f64)>| {
         items.push(Item {
@@ -230,7 +156,7 @@ fn tour_file(
         ],
         Some((home.height_m + first_altitude, first_altitude)),
     );
-    for stop in &stops {
+    for stop in stops {
         let node = stop.node.map(|i| &plan.nodes[i]);
         if node.is_some_and(|n| n.role == NodeRole::Base) {
             push(
@@ -241,8 +167,8 @@ fn tour_file(
             );
             continue;
         }
-        let (g, relative) = place(&stop.position_m);
-        let (lat, lon, alt) = at(&g, relative);
+        let (g, relative) = (&stop.geodetic, stop.relative_m);
+        let (lat, lon, alt) = at(g, relative);
         let altitude = Some((g.height_m, relative));
         push(
             MAV_CMD_NAV_WAYPOINT,
@@ -273,7 +199,7 @@ fn tour_file(
     } else {
         0.0
     };
-    Ok(PlanFile {
+    PlanFile {
         file_type: "Plan",
         geo_fence: GeoFence {
             circles: [],
@@ -303,26 +229,5 @@ fn tour_file(
             version: 2,
         },
         version: 1,
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn compass_yaw_of_enu_headings() {
-        // East is 90 deg, north 0, west 270, south 180: exact up to one rounding of to_degrees.
-        for (chi, yaw) in [
-            (0.0, 90.0),
-            (90.0, 0.0),
-            (180.0, 270.0),
-            (270.0, 180.0),
-            (450.0, 0.0),
-        ] {
-            let got = compass_deg(f64::to_radians(chi));
-            let d = (got - yaw).abs();
-            assert!(d.min(360.0 - d) < 1e-9, "{chi} -> {got}");
-        }
     }
 }

@@ -187,3 +187,80 @@ fn plan_formats_on_the_command_line() {
     assert!(stderr(&geo).contains("emit::no_origin"), "{}", stderr(&geo));
     assert_eq!(stdout(&geo), "");
 }
+
+#[test]
+fn waypoints_and_kml_on_the_command_line() {
+    let five = "tests/data/emit/five-points.mission";
+    // Two tours cannot go to one stdout; one can.
+    let two = missionc(&["plan", five, "--format", "waypoints"]);
+    assert_eq!(two.status.code(), Some(2));
+    assert!(
+        stderr(&two).contains("OUT-tour1.waypoints"),
+        "{}",
+        stderr(&two)
+    );
+    let one = missionc(&[
+        "plan",
+        "tests/data/emit/deck-pass.mission",
+        "--format",
+        "waypoints",
+    ]);
+    assert_eq!(one.status.code(), Some(0), "{}", stderr(&one));
+    assert!(stdout(&one).starts_with("QGC WPL 110\n0\t1\t0\t16\t"));
+    // -o without an extension: the format's; one file per tour and nothing else left.
+    let dir = std::env::temp_dir().join(format!("missionc-wpl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let listing = || {
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .expect("listing")
+            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .collect();
+        names.sort();
+        names
+    };
+    let out = dir.join("flight").to_string_lossy().into_owned();
+    let written = missionc(&["plan", five, "--format", "waypoints", "-o", &out]);
+    assert_eq!(written.status.code(), Some(0), "{}", stderr(&written));
+    assert_eq!(
+        listing(),
+        ["flight-tour1.waypoints", "flight-tour2.waypoints"]
+    );
+    let kml = dir.join("flight.kml").to_string_lossy().into_owned();
+    let written = missionc(&["plan", five, "--format", "kml", "-o", &kml]);
+    assert_eq!(written.status.code(), Some(0), "{}", stderr(&written));
+    let text = std::fs::read_to_string(&kml).expect("the KML");
+    assert!(roxmltree::Document::parse(&text).is_ok());
+    // A path whose folder is a file: a coded error, exit 2, nothing written.
+    std::fs::write(dir.join("blocker"), "").expect("a file");
+    for format in ["waypoints", "kml"] {
+        let bad = dir.join("blocker/flight").to_string_lossy().into_owned();
+        let failed = missionc(&["plan", five, "--format", format, "-o", &bad]);
+        assert_eq!(failed.status.code(), Some(2));
+        let err = stderr(&failed);
+        assert!(
+            err.contains("emit::write") && err.contains("blocker/flight"),
+            "{err}"
+        );
+        assert_eq!(stdout(&failed), "");
+    }
+    assert_eq!(
+        listing(),
+        [
+            "blocker",
+            "flight-tour1.waypoints",
+            "flight-tour2.waypoints",
+            "flight.kml"
+        ]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    // No origin: the same diagnostic as the other geodetic formats.
+    for format in ["waypoints", "kml"] {
+        let none = missionc(&["plan", "missions/tracking-line.mission", "--format", format]);
+        assert_eq!(none.status.code(), Some(1));
+        assert!(
+            stderr(&none).contains("emit::no_origin"),
+            "{}",
+            stderr(&none)
+        );
+    }
+}

@@ -1,4 +1,5 @@
-//! `missionc plan --format qgc|geojson|csv`: structure, geodesy, determinism, diagnostics.
+//! `missionc plan --format qgc|geojson|csv`: structure, geodesy, determinism, diagnostics
+//! (`waypoints` and `kml` in `waypoints_kml.rs`).
 
 use missionc::emit::geodesy::{geodetic_to_enu, Geodetic};
 use missionc::emit::{emit, EmitError, Format};
@@ -6,6 +7,16 @@ use missionc::ir::Mission;
 use missionc::plan::Plan;
 use nalgebra::Vector3;
 use serde_json::Value;
+
+/// Every format of `missionc plan`.
+pub const ALL: [Format; 6] = [
+    Format::Json,
+    Format::Qgc,
+    Format::Waypoints,
+    Format::Kml,
+    Format::GeoJson,
+    Format::Csv,
+];
 
 pub const FIVE_POINTS: &str = include_str!("../data/emit/five-points.mission");
 
@@ -28,16 +39,16 @@ pub fn planned(source: &str) -> (Mission, Plan) {
     (mission, plan)
 }
 
-fn render(source: &str, e: EmitError) -> String {
+pub fn render(source: &str, e: EmitError) -> String {
     missionc::diagnostic::render_diagnostic("mission.mission", source, e, false)
 }
 
-fn origin(mission: &Mission) -> Geodetic {
+pub fn origin(mission: &Mission) -> Geodetic {
     Geodetic::from(mission.origin.expect("an origin"))
 }
 
 /// A `[lon, lat, h]` or `(lat, lon, h)` back in the local frame.
-fn local(o: &Geodetic, lat_deg: f64, lon_deg: f64, h: f64) -> Vector3<f64> {
+pub fn local(o: &Geodetic, lat_deg: f64, lon_deg: f64, h: f64) -> Vector3<f64> {
     geodetic_to_enu(
         o,
         &Geodetic {
@@ -56,7 +67,7 @@ fn f(v: &Value) -> f64 {
 fn every_format_is_byte_identical_on_a_second_run() {
     let (m1, p1) = planned(FIVE_POINTS);
     let (m2, p2) = planned(FIVE_POINTS);
-    for format in [Format::Json, Format::Qgc, Format::GeoJson, Format::Csv] {
+    for format in ALL {
         let a = emit(&p1, &m1, format).expect("emits");
         assert_eq!(a, emit(&p2, &m2, format).expect("emits"), "{format:?}");
     }
@@ -68,7 +79,7 @@ fn qgc_plans_take_off_fly_the_decimated_legs_loiter_and_return() {
     let files = emit(&plan, &mission, Format::Qgc).expect("emits");
     assert_eq!(files.len(), plan.tours.len());
     let o = origin(&mission);
-    let tolerance = missionc::emit::qgc::tolerance_m(&mission);
+    let tolerance = missionc::emit::tour::tolerance_m(&mission);
     let base_z = plan.nodes[0].config.position_m.z;
     for (text, tour) in files.iter().zip(&plan.tours) {
         let v: Value = serde_json::from_str(text).expect("JSON");
@@ -201,7 +212,7 @@ fn csv_has_one_row_per_sample_of_every_leg() {
 fn formats_without_the_origin_they_need_are_diagnosed() {
     let source = include_str!("../../missions/tracking-line.mission");
     let (mission, plan) = planned(source);
-    for format in [Format::Qgc, Format::GeoJson] {
+    for format in [Format::Qgc, Format::Waypoints, Format::Kml, Format::GeoJson] {
         let e = emit(&plan, &mission, format).expect_err("no origin");
         assert!(matches!(e, EmitError::NoOrigin { .. }), "{e:?}");
     }
@@ -245,7 +256,7 @@ fn a_first_waypoint_at_the_base_altitude_cannot_take_off() {
 fn non_finite_numbers_are_internal_errors_in_every_format() {
     let (mission, mut plan) = planned(FIVE_POINTS);
     plan.tours[0].legs[0].trajectory.samples[1].position_m.y = f64::NAN;
-    for format in [Format::Json, Format::Qgc, Format::GeoJson, Format::Csv] {
+    for format in ALL {
         let e = emit(&plan, &mission, format).expect_err("NaN");
         assert!(
             matches!(e, EmitError::NonFinite { .. }),

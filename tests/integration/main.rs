@@ -17,3 +17,4 @@ mod route;
 mod schema;
 mod sim;
 mod tracking;
+mod waypoints_kml;
