@@ -67,6 +67,10 @@ enum Command {
         /// Fly this plan (from `missionc plan FILE -o PLAN`) instead of planning the mission.
         #[arg(long, value_name = "PLAN")]
         plan: Option<PathBuf>,
+        /// Write the report as one self-contained HTML page (summary, tours, points, figures;
+        /// with --monte-carlo also the runs).
+        #[arg(long, value_name = "OUT.html")]
+        report: Option<PathBuf>,
     },
     /// Solve a routing instance in VRPLIB format (see docs/routing.md).
     Route {
@@ -144,6 +148,7 @@ fn main() -> ExitCode {
             seed,
             plot,
             plan,
+            report,
         } => cli::sim::sim(&cli::sim::SimArgs {
             file: &file,
             json,
@@ -151,6 +156,7 @@ fn main() -> ExitCode {
             seed,
             plot: plot.as_deref(),
             plan: plan.as_deref(),
+            report: report.as_deref(),
         }),
         Command::Route {
             file,

@@ -1,8 +1,12 @@
 //! `missionc sim`: check, plan (or read a plan), fly it with supervision, report.
 
-use super::{checked, color, output::write_atomic_all, Checked, EXIT_ERRORS, EXIT_USAGE};
+use super::output::{write_atomic, write_atomic_all};
+use super::{checked, color, Checked, EXIT_ERRORS, EXIT_USAGE};
 use missionc::diagnostic::render_diagnostic;
+use missionc::ir::Mission;
+use missionc::plan::Plan;
 use missionc::sim::flight::{fly, Flight};
+use missionc::sim::html::{self, MonteCarlo, ReportError};
 use missionc::sim::report::{PointOutcome, Report};
 use missionc::wind::WindField;
 use std::io::Write;
@@ -17,6 +21,8 @@ pub struct SimArgs<'a> {
     pub plot: Option<&'a Path>,
     /// A `missionc.plan/1` document of this mission to fly instead of planning it.
     pub plan: Option<&'a Path>,
+    /// The HTML report page to write.
+    pub report: Option<&'a Path>,
 }
 
 pub fn sim(args: &SimArgs) -> ExitCode {
@@ -58,28 +64,29 @@ pub fn sim(args: &SimArgs) -> ExitCode {
             }
         },
     };
-    if let Some(runs) = args.monte_carlo {
-        return monte_carlo(&mission, &plan, runs, args.seed, args.json, &name, &source);
-    }
-    let truth = WindField::new(&mission.wind);
-    let flight = match fly(&mission, &plan, &truth) {
-        Ok(f) => f,
-        Err(e) => {
-            eprint!("{}", render_diagnostic(&name, &source, e, color()));
-            return ExitCode::from(EXIT_ERRORS);
-        }
+    let out = Out {
+        name: &name,
+        source: &source,
     };
+    if let Some(runs) = args.monte_carlo {
+        return monte_carlo(&mission, &plan, runs, args, &out);
+    }
+    let flight = match out.fly(&mission, &plan) {
+        Ok(f) => f,
+        Err(code) => return code,
+    };
+    if let Some(path) = args.report {
+        if let Err(code) = out.report(path, &mission, &plan, &flight, None) {
+            return code;
+        }
+    }
     if let Some(dir) = args.plot {
         let figures = match missionc::sim::plot::figures(&mission, &plan, &flight) {
             Ok(f) => f,
-            Err(e) => {
-                eprint!("{}", render_diagnostic(&name, &source, e, color()));
-                return ExitCode::from(EXIT_ERRORS);
-            }
+            Err(e) => return out.fail(e, EXIT_ERRORS),
         };
         if let Err(e) = std::fs::create_dir_all(dir) {
-            eprintln!("error: cannot create {}: {e}", dir.display());
-            return ExitCode::from(EXIT_USAGE);
+            return out.write_failed(dir, &e);
         }
         // All figures or none: every temporary file is written before any is renamed.
         let paths: Vec<std::path::PathBuf> =
@@ -90,8 +97,7 @@ pub fn sim(args: &SimArgs) -> ExitCode {
             .map(|(p, f)| (p.as_path(), f.svg.as_bytes()))
             .collect();
         if let Err((path, e)) = write_atomic_all(&files) {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            return ExitCode::from(EXIT_USAGE);
+            return out.write_failed(&path, &e);
         }
     }
     let mut stdout = std::io::stdout().lock();
@@ -180,22 +186,66 @@ pub fn text_report(flight: &Flight) -> String {
     out
 }
 
-fn monte_carlo(
-    mission: &missionc::ir::Mission,
-    plan: &missionc::plan::Plan,
-    runs: usize,
-    seed: u64,
-    json: bool,
-    name: &str,
-    source: &str,
-) -> ExitCode {
+/// Where the diagnostics point (the mission's name and text), and the writing of the report.
+struct Out<'a> {
+    name: &'a str,
+    source: &'a str,
+}
+
+impl Out<'_> {
+    fn fail<D: miette::Diagnostic + Send + Sync + 'static>(&self, e: D, code: u8) -> ExitCode {
+        eprint!("{}", render_diagnostic(self.name, self.source, e, color()));
+        ExitCode::from(code)
+    }
+
+    /// The plan flown in the mission's own wind.
+    fn fly(&self, mission: &Mission, plan: &Plan) -> Result<Flight, ExitCode> {
+        fly(mission, plan, &WindField::new(&mission.wind)).map_err(|e| self.fail(e, EXIT_ERRORS))
+    }
+
+    /// `sim::write`, exit 2.
+    fn write_failed(&self, path: &Path, e: &std::io::Error) -> ExitCode {
+        let e = ReportError::Write {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        };
+        self.fail(e, EXIT_USAGE)
+    }
+
+    /// The report page of `flight` (and of the Monte Carlo runs) written atomically to `path`.
+    fn report(
+        &self,
+        path: &Path,
+        mission: &Mission,
+        plan: &Plan,
+        flight: &Flight,
+        monte_carlo: Option<MonteCarlo>,
+    ) -> Result<(), ExitCode> {
+        let page = html::page(mission, plan, flight, monte_carlo)
+            .map_err(|e| self.fail(e, EXIT_ERRORS))?;
+        write_atomic(path, page.as_bytes()).map_err(|e| self.write_failed(path, &e))
+    }
+}
+
+fn monte_carlo(mission: &Mission, plan: &Plan, runs: usize, args: &SimArgs, out: &Out) -> ExitCode {
+    let (seed, json) = (args.seed, args.json);
     let report = match missionc::sim::monte_carlo::monte_carlo(mission, plan, runs, seed) {
         Ok(r) => r,
-        Err(e) => {
-            eprint!("{}", render_diagnostic(name, source, e, color()));
-            return ExitCode::from(EXIT_ERRORS);
-        }
+        Err(e) => return out.fail(e, EXIT_ERRORS),
     };
+    if let Some(path) = args.report {
+        // The page shows the flight in the mission's own wind beside the runs.
+        let written = out.fly(mission, plan).and_then(|flight| {
+            let mc = MonteCarlo {
+                report: &report,
+                seed,
+            };
+            out.report(path, mission, plan, &flight, Some(mc))
+        });
+        if let Err(code) = written {
+            return code;
+        }
+    }
     let mut stdout = std::io::stdout().lock();
     if json {
         match serde_json::to_string_pretty(&report) {

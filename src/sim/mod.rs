@@ -4,9 +4,10 @@
 //!
 //! The trace is allocated once for the whole run ([`Trace::for_run`]); stepping never allocates.
 //! [`flight`] flies a compiled plan with supervision (`missionc sim`), [`report`] is what it
-//! reports.
+//! reports, [`plot`] draws it and [`html`] makes the report one self-contained page.
 
 pub mod flight;
+pub mod html;
 pub mod integrate;
 pub mod monte_carlo;
 pub mod plot;

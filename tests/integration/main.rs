@@ -12,6 +12,7 @@ mod missions;
 mod plan_diagnostics;
 mod plots;
 mod read_plan;
+mod report;
 mod robustness;
 mod route;
 mod schema;
