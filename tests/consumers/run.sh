@@ -36,3 +36,17 @@ sed 's/^mission ".*" {$/&\n  origin lat 48.629 deg lon 2.441 deg alt 35 m/' \
 geojson+=("$out/track.json" "$out/track.geojson")
 
 node check-geojson.js "${geojson[@]}"
+
+# The flight report (report/check_report.py) in headless Chromium: the five points flown, with
+# Monte Carlo runs. The PNG reader's own tests first; and a page with a console error must fail.
+"$PYTHON" report/test_pixels.py
+"$MISSIONC" sim ../data/emit/five-points.mission --monte-carlo 4 --report "$out/report.html" > /dev/null
+"$PYTHON" report/check_report.py --tours 2 --monte-carlo "$out/report.html"
+sed -e 's|<meta http-equiv="Content-Security-Policy"[^>]*>||' \
+  -e 's|<footer>|<script>console.error("deliberate")</script><footer>|' \
+  "$out/report.html" > "$out/broken.html"
+if "$PYTHON" report/check_report.py --tours 2 --monte-carlo "$out/broken.html" 2> "$out/broken.log"; then
+  echo "check_report.py passed a page with a console error" >&2
+  exit 1
+fi
+grep -q 'console.error: deliberate' "$out/broken.log"

@@ -7,8 +7,8 @@ const assert = require("node:assert/strict");
 const fs = require("node:fs");
 const os = require("node:os");
 const path = require("node:path");
-const Module = require("node:module");
 const { resolveServer } = require("../server");
+const { activatesWithoutServer } = require("./support/stand-in");
 
 function withBin(fn) {
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), "missionc-bin-"));
@@ -75,53 +75,15 @@ test("`~` in the setting is the home directory", { skip: process.platform === "w
 });
 
 test("the extension activates without missionc: a warning, no exception, no client", async () => {
-  const calls = { warnings: [], lines: [], commands: [] };
-  const vscode = {
-    workspace: {
-      workspaceFolders: undefined,
-      getConfiguration: () => ({ get: () => "/nonexistent/missionc" }),
-      onDidChangeConfiguration: () => ({ dispose() {} }),
-    },
-    window: {
-      createOutputChannel: () => ({ appendLine: (l) => calls.lines.push(l), dispose() {} }),
-      showWarningMessage: async (message, ...items) => {
-        calls.warnings.push({ message, items });
-        return undefined;
-      },
-      showErrorMessage: async (message) => assert.fail(`error message: ${message}`),
-    },
-    commands: {
-      registerCommand: (name) => {
-        calls.commands.push(name);
-        return { dispose() {} };
-      },
-      executeCommand: async () => {},
-    },
-  };
-  const load = Module._load;
-  Module._load = function (request, ...rest) {
-    if (request === "vscode") return vscode;
-    if (request.startsWith("vscode-languageclient")) assert.fail("the language client is loaded without a server");
-    return load.call(this, request, ...rest);
-  };
-  try {
-    const extension = require("../extension");
-    const context = { subscriptions: [] };
-    await extension.activate(context);
-    assert.equal(calls.warnings.length, 1);
-    assert.match(calls.warnings[0].message, /missionc\.path is "\/nonexistent\/missionc", which is not an executable file/);
-    assert.deepEqual(calls.warnings[0].items, ["Open Settings"]);
-    assert.deepEqual(calls.commands, ["missionc.restartServer"]);
-    assert.equal(context.subscriptions.length, 3);
-    await extension.deactivate();
-  } finally {
-    Module._load = load;
-  }
+  await activatesWithoutServer(() => require("../extension"));
 });
 
 test("package.json declares what extension.js and the tests rely on", () => {
   const pkg = require("../package.json");
-  assert.equal(pkg.main, "./extension.js");
+  // The packaged extension runs the bundle of extension.js (scripts/package.js checks it).
+  assert.equal(pkg.main, "./dist/extension.js");
+  assert.match(pkg.scripts.bundle, /^esbuild extension\.js --bundle .*--external:vscode .*--outfile=dist\/extension\.js$/);
+  assert.equal(pkg.scripts["vscode:prepublish"], "npm run bundle");
   assert.ok(pkg.activationEvents.includes("onLanguage:mission"));
   assert.deepEqual(pkg.contributes.languages[0].extensions, [".mission"]);
   assert.equal(pkg.contributes.grammars[0].scopeName, "source.mission");
