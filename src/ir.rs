@@ -5,6 +5,8 @@
 //! limits, wind below the vehicle's speed, ...). Nothing after `check` sees a unit or re-validates.
 //! Spans are kept so that later stages can point their diagnostics back at the source.
 
+pub mod digest;
+
 use crate::span::Span;
 use nalgebra::{Vector2, Vector3};
 

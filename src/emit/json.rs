@@ -4,7 +4,7 @@
 //! (`emit::schema`, committed as `schema/plan.schema.json`). Only this module knows the layout.
 
 use super::EmitError;
-use crate::ir::{TrajectoryMethod, VehicleKind};
+use crate::ir::{digest, TrajectoryMethod, VehicleKind};
 use crate::plan::compile::{NodeRole, Plan};
 use crate::plan::{Sample, Trajectory};
 use nalgebra::DMatrix;
@@ -52,6 +52,9 @@ pub struct Document {
     pub schema: String,
     /// The mission's name.
     pub mission: String,
+    /// The digest of the checked mission the plan was compiled from: a reader refuses the plan
+    /// for any other version of the mission.
+    pub mission_digest: MissionDigest,
     pub vehicle: Vehicle,
     /// The base first, then the mission's points as written.
     pub nodes: Vec<Node>,
@@ -70,6 +73,84 @@ pub struct Document {
     pub total_flight_time_s: Real,
     pub controller: Controller,
     pub supervision: Supervision,
+}
+
+/// SHA-256 of the canonical form of the checked mission (`docs/plan-format.md`, "Bound to its
+/// mission"), whole and by section, each 64 lower-case hexadecimal digits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MissionDigest {
+    #[schemars(pattern(HEX_64))]
+    pub sha256: String,
+    pub sections: DigestSections,
+}
+
+const HEX_64: &str = "^[0-9a-f]{64}$";
+
+/// The digest of each section of the mission (`ir::digest::Section`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DigestSections {
+    #[schemars(pattern(HEX_64))]
+    pub name: String,
+    #[schemars(pattern(HEX_64))]
+    pub origin: String,
+    #[schemars(pattern(HEX_64))]
+    pub vehicle: String,
+    #[schemars(pattern(HEX_64))]
+    pub limits: String,
+    #[schemars(pattern(HEX_64))]
+    pub wind: String,
+    /// The obstacles and the clearance.
+    #[schemars(pattern(HEX_64))]
+    pub obstacles: String,
+    /// The base and the inspection points, waypoints or track.
+    #[schemars(pattern(HEX_64))]
+    pub points: String,
+    #[schemars(pattern(HEX_64))]
+    pub supervision: String,
+    #[schemars(pattern(HEX_64))]
+    pub planner: String,
+    #[schemars(pattern(HEX_64))]
+    pub control: String,
+}
+
+impl DigestSections {
+    /// The digests in `ir::digest::Section::ALL` order.
+    pub fn in_order(&self) -> [&str; 10] {
+        [
+            &self.name,
+            &self.origin,
+            &self.vehicle,
+            &self.limits,
+            &self.wind,
+            &self.obstacles,
+            &self.points,
+            &self.supervision,
+            &self.planner,
+            &self.control,
+        ]
+    }
+}
+
+fn digest_doc(d: &digest::MissionDigest) -> MissionDigest {
+    let [name, origin, vehicle, limits, wind, obstacles, points, supervision, planner, control] =
+        d.sections.map(|s| digest::to_hex(&s));
+    MissionDigest {
+        sha256: digest::to_hex(&d.whole),
+        sections: DigestSections {
+            name,
+            origin,
+            vehicle,
+            limits,
+            wind,
+            obstacles,
+            points,
+            supervision,
+            planner,
+            control,
+        },
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -267,6 +348,7 @@ pub fn document(plan: &Plan) -> Document {
     Document {
         schema: SCHEMA.to_string(),
         mission: plan.mission.clone(),
+        mission_digest: digest_doc(&plan.mission_digest),
         vehicle: Vehicle {
             name: plan.vehicle.name.clone(),
             kind: vehicle_kind(&plan.vehicle.kind),

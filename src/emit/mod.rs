@@ -11,6 +11,7 @@
 //! number passes through [`json::Real`], whose serialisation fails on NaN and infinity, or is
 //! checked before it is written (CSV), and the failure is an [`EmitError`] naming the field.
 
+mod binding;
 pub mod csv;
 pub mod decimate;
 pub mod geodesy;
@@ -19,8 +20,11 @@ pub mod json;
 pub mod qgc;
 pub mod read;
 pub mod schema;
+mod verify;
+mod violation;
 
 pub use read::read_plan;
+pub use violation::{InsideClearance, LegEnds, OutsideLimits};
 
 use crate::ir::Mission;
 use crate::plan::Plan;
@@ -118,6 +122,70 @@ pub enum EmitError {
         help("a trajectory has at least two samples at strictly increasing times from 0, and its `duration_s` is its last sample's time; re-plan the mission with `missionc plan`")
     )]
     MalformedTrajectory { path: String, reason: String },
+    #[error("the plan was compiled from another version of this mission: {changed}")]
+    #[diagnostic(
+        code(emit::mission_changed),
+        help("re-plan the mission, `missionc plan FILE -o PLAN`, and give the new plan")
+    )]
+    MissionChanged {
+        /// What changed, in words (`emit::binding`).
+        changed: String,
+        /// Where, when the mission says it: the changed limits, wind, obstacles and points.
+        #[label(collection)]
+        labels: Vec<miette::LabeledSpan>,
+    },
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    OutsideLimits(Box<OutsideLimits>),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    InsideClearance(Box<InsideClearance>),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    LegEnds(Box<LegEnds>),
+    #[error("`{path}` is {found_s} s, but {rule} give {expected_s} s")]
+    #[diagnostic(
+        code(emit::tour_timing),
+        help("a tour's flight time is its legs' yaws on the spot, trajectories and dwells, a leg starts when the previous one and its dwell ended, a tour after the previous one landed plus the turnaround (`docs/plan-format.md`); re-plan the mission with `missionc plan`")
+    )]
+    TourTiming {
+        path: String,
+        found_s: f64,
+        expected_s: f64,
+        /// What the expected time is made of.
+        rule: String,
+    },
+    #[error("tour {tour} takes {flight_time_s:.3} s, more than its budget of {budget_s:.3} s (the endurance less the reserve)")]
+    #[diagnostic(
+        code(emit::over_endurance),
+        help("every tour fits the vehicle's endurance less its reserve; re-plan the mission with `missionc plan`")
+    )]
+    OverEndurance {
+        tour: usize,
+        flight_time_s: f64,
+        budget_s: f64,
+        #[label("this vehicle")]
+        span: SourceSpan,
+    },
+    #[error("the controller's gains at `{path}` {problem}")]
+    #[diagnostic(
+        code(emit::controller_gains),
+        help("the plan's gains are the Riccati solutions of the mission's control block (`docs/control.md`); re-plan the mission with `missionc plan`")
+    )]
+    ControllerGains { path: String, problem: String },
+    #[error("`{path}`: the reference's {what} is {found}, the track gives {expected}")]
+    #[diagnostic(
+        code(emit::reference_mismatch),
+        help("a track mission's reference is the track sampled every second and at every segment start; re-plan the mission with `missionc plan`")
+    )]
+    ReferenceMismatch {
+        path: String,
+        what: String,
+        found: String,
+        expected: String,
+        #[label("the track")]
+        span: SourceSpan,
+    },
 }
 
 /// The output formats of `missionc plan`.
@@ -164,6 +232,11 @@ pub(crate) fn origin_of(
 /// The `mission` keyword that opens the mission block (a label on the whole block would
 /// print the whole file).
 pub(crate) fn mission_head(mission: &Mission) -> SourceSpan {
-    let start = mission.span.start;
-    crate::span::Span::new(start, (start + "mission".len()).min(mission.span.end)).into()
+    item_head(mission.span, "mission")
+}
+
+/// The keyword `word` that opens the item at `span` (a label on the whole block would print
+/// the whole block).
+pub(crate) fn item_head(span: crate::span::Span, word: &str) -> SourceSpan {
+    crate::span::Span::new(span.start, (span.start + word.len()).min(span.end)).into()
 }

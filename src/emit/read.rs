@@ -5,19 +5,23 @@
 //!
 //! 1. JSON at all (`emit::not_json`), then its `schema` (`emit::wrong_schema`);
 //! 2. the document's shape, with the path of the first wrong field (`emit::invalid_plan`);
-//! 3. the mission's name (`emit::other_mission`);
+//! 3. the mission's name (`emit::other_mission`), then its digest: the plan is of this version
+//!    of the mission (`emit::mission_changed`, saying what changed; `emit::binding`);
 //! 4. the nodes: the mission's base and points in order, same kinds, configurations and
 //!    dwells (`emit::node_mismatch`), and every name a tour or leg uses is one of them;
 //! 5. the trajectories: at least two samples, times from 0 strictly increasing, `duration_s`
 //!    the last time (`emit::malformed_trajectory`); legs chaining their tour's nodes, a
 //!    reference exactly for a track mission, the mission's vehicle kind, square gains of the
-//!    size of the mission's law (`emit::invalid_plan`).
+//!    size of the mission's law (`emit::invalid_plan`);
+//! 6. the plan flies as planned: gains, tour times and endurance, every leg by
+//!    `plan::trajectory::verify`, a track's reference (`emit::verify`, its own codes).
 //!
 //! Numbers read back exactly (serde_json's `float_roundtrip`), so a plan written and read
 //! again is equal to the original.
 
 use super::json::{self, Document, JsonSample, Method, Real, Rows, SCHEMA};
 use super::EmitError;
+use crate::ir::digest::MissionDigest;
 use crate::ir::{Mission, Node as IrNode, Task, TrajectoryMethod};
 use crate::plan::compile::{ControllerPlan, Leg, NodeRole, OperatingGain, Plan, PlanNode, Tour};
 use crate::plan::{Sample, Trajectory};
@@ -58,6 +62,7 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
             span: super::mission_head(mission),
         });
     }
+    super::binding::check(&doc, mission)?;
     let kind = json::vehicle_kind(&mission.vehicle.kind);
     if doc.vehicle.kind != kind {
         return Err(invalid(
@@ -204,8 +209,10 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
             ))
         }
     };
-    Ok(Plan {
+    let plan = Plan {
         mission: doc.mission.clone(),
+        // Checked equal to the mission's above.
+        mission_digest: MissionDigest::of(mission),
         vehicle: mission.vehicle.clone(),
         nodes,
         travel_time_s: doc
@@ -217,7 +224,9 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
         reference,
         controller: controller(&doc.controller, gain_size(mission))?,
         supervision: mission.supervision,
-    })
+    };
+    super::verify::verify(&plan, mission, doc.total_flight_time_s.0)?;
+    Ok(plan)
 }
 
 fn invalid(path: &str, message: String) -> EmitError {
@@ -228,8 +237,9 @@ fn invalid(path: &str, message: String) -> EmitError {
 }
 
 /// Equal up to the rounding of a unit conversion (1e-9 relative: 0.1 um on 100 m), far below
-/// any edit of the mission.
-fn same(a: f64, b: f64) -> bool {
+/// any edit of the mission; and up to the rounding of a sum of a few hundred times recomputed
+/// in the planner's order (~1e-13 relative): 1 us on 1000 s.
+pub(super) fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
 }
 

@@ -20,6 +20,7 @@ use super::track::TrackReference;
 use super::{hover, suggest, LegProblem, Sample, Trajectory};
 use crate::control::rclf::{kinematic_indices, kinematic_u_max, r_weights, SynthesisError};
 use crate::control::synthesis;
+use crate::ir::digest::MissionDigest;
 use crate::ir::{self, Configuration, Mission, Task, TrajectoryMethod, VehicleKind};
 use crate::wind::WindField;
 use miette::Diagnostic;
@@ -33,6 +34,9 @@ pub const TRACK_SAMPLE_S: f64 = 1.0;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
     pub mission: String,
+    /// The digest of the checked mission the plan was compiled from (`ir::digest`): a plan is
+    /// read back only against that mission (`emit::read_plan`).
+    pub mission_digest: MissionDigest,
     pub vehicle: ir::Vehicle,
     /// The base first, then the mission's points in their written order.
     pub nodes: Vec<PlanNode>,
@@ -383,6 +387,7 @@ pub fn compile_with_progress(
     let controller = controller(mission, &samples)?;
     Ok(Plan {
         mission: mission.name.clone(),
+        mission_digest: MissionDigest::of(mission),
         vehicle: mission.vehicle.clone(),
         nodes,
         travel_time_s,
@@ -402,8 +407,9 @@ fn node(n: &ir::Node, role: NodeRole) -> PlanNode {
     }
 }
 
-/// The track's reference sampled every [`TRACK_SAMPLE_S`] and at each segment start.
-fn track_reference(track: &ir::Track) -> Trajectory {
+/// The track's reference sampled every [`TRACK_SAMPLE_S`] and at each segment start (also
+/// what a read plan's reference is held to, `emit::read_plan`).
+pub fn track_reference(track: &ir::Track) -> Trajectory {
     let reference = TrackReference::new(track);
     let end = reference.duration_s();
     let mut times: Vec<f64> = (0..)

@@ -54,6 +54,10 @@ fn plan_seeds(seeds: std::ops::RangeInclusive<u64>) -> usize {
         let value: serde_json::Value =
             serde_json::from_str(&json).unwrap_or_else(|e| panic!("{seed}: {e}"));
         crate::schema::validate(&value).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        // Read back and verified against its mission (`emit::read_plan`).
+        let read = missionc::emit::read_plan(&json, &mission)
+            .unwrap_or_else(|e| panic!("seed {seed}: read back: {e}"));
+        assert!(read == plan, "seed {seed}: read back as another plan");
         check_points(&mission, &plan).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
         check_samples(&mission, &plan).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
     }

@@ -10,6 +10,7 @@ mod formats;
 mod lsp;
 mod missions;
 mod plan_diagnostics;
+mod plan_integrity;
 mod plots;
 mod read_plan;
 mod robustness;

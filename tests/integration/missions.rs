@@ -51,6 +51,12 @@ fn end_to_end(path: &std::path::Path) -> Result<String, String> {
     let json = missionc::emit::plan_json(&plan).map_err(|e| format!("emit: {e}"))?;
     let value: serde_json::Value = serde_json::from_str(&json).map_err(|e| e.to_string())?;
     crate::schema::validate(&value)?;
+    // What a ground station would read: the plan back, verified against its mission.
+    match missionc::emit::read_plan(&json, &mission) {
+        Ok(read) if read == plan => {}
+        Ok(_) => return Err("read back: another plan".into()),
+        Err(e) => return Err(format!("read back: {e}")),
+    }
     check_points(&mission, &plan)?;
     check_samples(&mission, &plan)?;
     let flight =

@@ -202,6 +202,37 @@ mod cli {
     }
 
     #[test]
+    fn a_tampered_plan_is_refused_and_nothing_is_flown_or_written() {
+        let dir = scratch("tampered");
+        let plan = dir.join("plan.json");
+        assert!(missionc()
+            .args(["plan", EXAMPLE, "-o"])
+            .arg(&plan)
+            .status()
+            .expect("runs")
+            .success());
+        let text = std::fs::read_to_string(&plan).expect("the plan");
+        let mut v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        v["tours"][0]["legs"][0]["samples"][1]["speed_mps"] = serde_json::json!(50.0);
+        std::fs::write(&plan, v.to_string()).expect("written");
+        let figures = dir.join("figures");
+        let out = missionc()
+            .args(["sim", EXAMPLE, "--json", "--plan"])
+            .arg(&plan)
+            .arg("--plot")
+            .arg(&figures)
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("runs");
+        assert_eq!(out.status.code(), Some(1));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains("emit::outside_limits"), "{stderr}");
+        assert!(stderr.contains("tours[0].legs[0].samples[1]"), "{stderr}");
+        assert!(out.stdout.is_empty(), "no report");
+        assert!(!figures.exists(), "no figure");
+    }
+
+    #[test]
     fn monte_carlo_reports_a_success_rate_reproducibly() {
         let run = || {
             missionc()
