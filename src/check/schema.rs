@@ -125,6 +125,33 @@ pub fn all_words() -> Vec<&'static str> {
     words
 }
 
+/// The statements a block admits, by its item's keyword (`""`: the file's top level); a
+/// vehicle's depend on its kind, among the `words` of its line (an airship's when none is).
+/// Empty for an item that has no block. Used by completion and by the syntax error of an
+/// unclosed block (a statement its block does not admit cannot be inside it).
+pub fn fields_of<S: AsRef<str>>(container: &str, words: &[S]) -> &'static [&'static str] {
+    match container {
+        "" => TOP,
+        "mission" => MISSION_ITEMS,
+        "vehicle" => match words
+            .iter()
+            .find_map(|w| VEHICLE_KINDS.iter().find(|k| **k == w.as_ref()))
+        {
+            Some(&"point_mass") => POINT_MASS_FIELDS,
+            Some(&"quadrotor") => QUADROTOR_FIELDS,
+            _ => AIRSHIP_FIELDS,
+        },
+        "limits" => LIMITS_FIELDS,
+        "wind" => WIND_ITEMS,
+        "obstacles" => OBSTACLE_ITEMS,
+        "track" => TRACK_ITEMS,
+        "supervise" => SUPERVISE_FIELDS,
+        "planner" => PLANNER_FIELDS,
+        "control" => CONTROL_FIELDS,
+        _ => &[],
+    }
+}
+
 /// Where a word is a field, for "`mass` belongs in the `vehicle` block" hints.
 pub fn home_of(word: &str) -> Option<&'static str> {
     let homes: &[(&[&str], &str)] = &[

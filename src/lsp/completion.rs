@@ -48,7 +48,7 @@ pub fn complete(text: &str, offset: usize) -> Vec<Completion> {
         words.len()
     };
     if done == 0 {
-        let fields = fields_of(container, blocks.last().map_or(&[][..], |b| &b.words));
+        let fields = schema::fields_of(container, blocks.last().map_or(&[][..], |b| &b.words));
         return list(fields, Kind::Field, container);
     }
     let previous = words[done - 1];
@@ -113,30 +113,6 @@ fn list_units() -> Vec<Completion> {
             doc: None,
         })
         .collect()
-}
-
-/// The fields of a block; a vehicle's depend on its kind (among the words of its line).
-fn fields_of(container: &str, words: &[String]) -> &'static [&'static str] {
-    match container {
-        "" => schema::TOP,
-        "mission" => schema::MISSION_ITEMS,
-        "vehicle" => match words
-            .iter()
-            .find_map(|w| schema::VEHICLE_KINDS.iter().find(|k| **k == w))
-        {
-            Some(&"point_mass") => schema::POINT_MASS_FIELDS,
-            Some(&"quadrotor") => schema::QUADROTOR_FIELDS,
-            _ => schema::AIRSHIP_FIELDS,
-        },
-        "limits" => schema::LIMITS_FIELDS,
-        "wind" => schema::WIND_ITEMS,
-        "obstacles" => schema::OBSTACLE_ITEMS,
-        "track" => schema::TRACK_ITEMS,
-        "supervise" => schema::SUPERVISE_FIELDS,
-        "planner" => schema::PLANNER_FIELDS,
-        "control" => schema::CONTROL_FIELDS,
-        _ => &[],
-    }
 }
 
 /// The clause keys of a one-line item.

@@ -1,10 +1,12 @@
 //! Stage 1: source text to the spanned syntax tree ([`ast::File`]).
 //!
 //! pest does the parsing; its types never leave this module. pest stops at the first syntax
-//! error, which is reported as one [`SyntaxError`] with the expected tokens named in plain words.
+//! error, which is reported as one [`SyntaxError`] with the expected tokens named in plain words;
+//! at the end of a file with a block left open, labelled at that block (`unclosed`).
 
 pub mod ast;
 mod lower;
+mod unclosed;
 
 use crate::span::Span;
 use miette::Diagnostic;
@@ -24,6 +26,9 @@ pub struct SyntaxError {
     #[label("{label}")]
     pub span: Span,
     pub label: String,
+    /// Secondary labels (an unclosed block's `{`, the statement that ends it).
+    #[label(collection)]
+    pub related: Vec<miette::LabeledSpan>,
     #[help]
     pub help: Option<String>,
 }
@@ -78,6 +83,7 @@ fn too_deep(source: &str) -> Result<(), SyntaxError> {
                         message: format!("blocks are nested more than {MAX_DEPTH} deep"),
                         span: Span::new(i, i + 1),
                         label: "too deep".into(),
+                        related: Vec::new(),
                         help: Some(
                             "a mission nests blocks two deep: `mission { vehicle { ... } }`".into(),
                         ),
@@ -97,6 +103,7 @@ fn internal(what: &str) -> SyntaxError {
         message: format!("internal error in the parser: {what}"),
         span: Span::new(0, 0),
         label: "here".into(),
+        related: Vec::new(),
         help: Some("this is a bug in missionc; please report it with the input".into()),
     }
 }
@@ -127,6 +134,11 @@ fn describe(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
     } else {
         format!("expected {expected_words}")
     };
+    if at_eof && !braces.open.is_empty() {
+        if let Some(u) = unclosed::find(source) {
+            return unclosed_block(&u);
+        }
+    }
     let (message, span, label, help) = if at_eof && !braces.open.is_empty() {
         let open = braces.open[braces.open.len() - 1];
         (
@@ -187,6 +199,46 @@ fn describe(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
         message,
         span,
         label,
+        related: Vec::new(),
+        help: Some(help),
+    }
+}
+
+/// The end of file inside a block: labelled at the block left open, its `{` and the statement
+/// that shows where it ends (`unclosed`).
+fn unclosed_block(u: &unclosed::Unclosed) -> SyntaxError {
+    use unclosed::Why;
+    let head = &u.head;
+    let mut related = vec![miette::LabeledSpan::new_with_span(
+        Some("this `{` has no matching `}`".into()),
+        Span::new(u.brace, u.brace + 1),
+    )];
+    let help = match &u.culprit {
+        Some(c) => {
+            let (label, before) = match &c.why {
+                Why::Foreign(word) => (
+                    format!("`{word}` cannot be inside `{head}`"),
+                    format!("before `{word}` on line {}", c.line),
+                ),
+                Why::Outdented(word) => (
+                    format!("`{word}` is not indented inside `{head}`"),
+                    format!("before `{word}` on line {}", c.line),
+                ),
+                Why::ClosesOuter(outer) => (
+                    format!("by its indentation, this `}}` closes `{outer}`"),
+                    format!("before line {}", c.line),
+                ),
+            };
+            related.push(miette::LabeledSpan::new_with_span(Some(label), c.span));
+            format!("close the `{head}` block: add its `}}` {before}")
+        }
+        None => "add the missing `}`".to_string(),
+    };
+    SyntaxError {
+        message: format!("unexpected end of file: the `{head}` block is never closed"),
+        span: u.head_span,
+        label: format!("this `{head}` block is not closed"),
+        related,
         help: Some(help),
     }
 }
@@ -387,8 +439,8 @@ mod tests {
         let e = syntax_error("mission \"m\" {\n  base \"home\n}");
         assert_eq!(e.message, "unterminated string");
         let e = syntax_error("mission \"m\" {\n  limits {\n");
-        assert!(e.message.contains("never closed"));
-        assert_eq!(e.span.start, "mission \"m\" {\n  limits ".len());
+        assert!(e.message.contains("`limits` block is never closed"));
+        assert_eq!(e.span.start, "mission \"m\" {\n  ".len());
     }
 
     #[test]
