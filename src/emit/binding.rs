@@ -13,12 +13,13 @@ use miette::{LabeledSpan, SourceSpan};
 /// Labels on changed points at most; more are counted in words.
 const MAX_POINT_LABELS: usize = 6;
 
-/// Refuses the plan unless it records the digest of `mission` (module doc).
-pub(super) fn check(doc: &Document, mission: &Mission) -> Result<(), EmitError> {
+/// Refuses the plan unless it records the digest of `mission` (module doc); returns that
+/// digest.
+pub(super) fn check(doc: &Document, mission: &Mission) -> Result<MissionDigest, EmitError> {
     let recorded = parse(&doc.mission_digest)?;
     let ours = MissionDigest::of(mission);
     if recorded.whole == ours.whole {
-        return Ok(());
+        return Ok(ours);
     }
     let mut words = Vec::new();
     let mut labels = Vec::new();

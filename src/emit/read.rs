@@ -21,7 +21,6 @@
 
 use super::json::{self, Document, JsonSample, Method, Real, Rows, SCHEMA};
 use super::EmitError;
-use crate::ir::digest::MissionDigest;
 use crate::ir::{Mission, Node as IrNode, Task, TrajectoryMethod};
 use crate::plan::compile::{ControllerPlan, Leg, NodeRole, OperatingGain, Plan, PlanNode, Tour};
 use crate::plan::{Sample, Trajectory};
@@ -62,7 +61,7 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
             span: super::mission_head(mission),
         });
     }
-    super::binding::check(&doc, mission)?;
+    let mission_digest = super::binding::check(&doc, mission)?;
     let kind = json::vehicle_kind(&mission.vehicle.kind);
     if doc.vehicle.kind != kind {
         return Err(invalid(
@@ -211,8 +210,7 @@ pub fn read_plan(text: &str, mission: &Mission) -> Result<Plan, EmitError> {
     };
     let plan = Plan {
         mission: doc.mission.clone(),
-        // Checked equal to the mission's above.
-        mission_digest: MissionDigest::of(mission),
+        mission_digest,
         vehicle: mission.vehicle.clone(),
         nodes,
         travel_time_s: doc
