@@ -189,8 +189,9 @@ pub fn plan_with(problem: &LegProblem, options: &Options) -> Result<Trajectory, 
     Ok(Trajectory { samples })
 }
 
-/// The route of [`plan_with`]: with the tracking margin, else at the clearance. A leg trapped
-/// at the clearance (or refused for its limits or the wind) is not searched again.
+/// The route of [`plan_with`]: with the tracking margin, else at the clearance. A leg refused
+/// for its limits, its ends' configurations or the wind (which the margin does not change) is
+/// not searched again.
 fn kept_route(problem: &LegProblem, options: &Options) -> Result<route::Route, GeometricError> {
     let margin_m = problem.tracking_margin_m();
     if margin_m <= 0.0 || !options.tracking_margin {
