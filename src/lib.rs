@@ -7,6 +7,8 @@ pub mod corpus;
 pub mod diagnostic;
 pub mod emit;
 pub mod format;
+#[doc(hidden)]
+pub mod fuzz;
 pub mod ir;
 pub mod lsp;
 pub mod model;

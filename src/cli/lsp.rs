@@ -2,7 +2,7 @@
 //! `missionc::lsp::Session` answers them.
 
 use super::{EXIT_ERRORS, EXIT_USAGE};
-use lsp_server::{Connection, Message, Notification, Response, ResponseError};
+use lsp_server::{Connection, Message};
 use missionc::lsp::{capabilities, Session};
 use std::process::ExitCode;
 
@@ -47,32 +47,22 @@ fn serve(connection: &Connection) -> Result<End, String> {
                 {
                     return Ok(End::Clean);
                 }
-                let response = match session.request(&request.method, request.params) {
-                    Ok(result) => Response {
-                        id: request.id,
-                        result: Some(result),
-                        error: None,
-                    },
-                    Err(e) => Response {
-                        id: request.id,
-                        result: None,
-                        error: Some(ResponseError {
-                            code: e.code,
-                            message: e.message,
-                            data: None,
-                        }),
-                    },
-                };
-                send(connection, response.into())?;
+                for out in session
+                    .handle(Message::Request(request))
+                    .map_err(|e| e.to_string())?
+                {
+                    send(connection, out)?;
+                }
             }
             Message::Notification(n) => {
                 if n.method == "exit" {
                     return Ok(End::ExitWithoutShutdown);
                 }
-                for published in session.notification(&n.method, n.params) {
-                    let params = serde_json::to_value(published).map_err(|e| e.to_string())?;
-                    let method = "textDocument/publishDiagnostics".to_string();
-                    send(connection, Notification { method, params }.into())?;
+                for out in session
+                    .handle(Message::Notification(n))
+                    .map_err(|e| e.to_string())?
+                {
+                    send(connection, out)?;
                 }
             }
             Message::Response(_) => {}

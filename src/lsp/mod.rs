@@ -8,6 +8,7 @@ pub mod definition;
 pub mod diagnostics;
 pub mod hover;
 mod locate;
+mod messages;
 pub mod position;
 pub mod session;
 pub mod store;

@@ -7,6 +7,7 @@ mod diagnostics;
 mod examples;
 mod format;
 mod formats;
+mod fuzz_corpus;
 mod lsp;
 mod missions;
 mod plan_diagnostics;

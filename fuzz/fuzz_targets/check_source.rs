@@ -1,0 +1,4 @@
+#![no_main]
+//! `missionc::fuzz::check_source` (its doc says the property; docs/tooling.md, "Fuzzing").
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| missionc::fuzz::check_source(data));
