@@ -11,6 +11,10 @@
 //! 2. the top speed `V` is cut so that `a + k V <= 0.8 B`;
 //! 3. `omega` is cut to `sqrt(B^2 - (a + k V)^2) / V`.
 
+mod airship;
+
+pub use airship::airship_limits;
+
 use super::error::CheckError;
 use super::items::LimitSpans;
 use super::values::{fmt_num, Reader};
@@ -70,7 +74,9 @@ pub fn quadrotor_limits(
         limits.accel_mps2 = cut(&limits.accel_mps2, a);
     }
     r.sink.push(CheckError::LimitsBeyondVehicle {
+        kind: "quadrotor",
         vehicle: name.to_string(),
+        capacity: "its tilt gives",
         demand: format!(
             "at {} m/s, {} deg/s of turn and {} m/s^2 of acceleration ask {} m/s^2 in the rotor plane ({} m/s^2 of them for its drag), its {} degrees of tilt give a reference {} m/s^2",
             fmt_num(v0),
@@ -91,19 +97,19 @@ pub fn quadrotor_limits(
 }
 
 /// `x` to `digits` decimals, to the nearest (for the figures the warning quotes).
-fn nearest(x: f64, digits: i32) -> f64 {
+pub(super) fn nearest(x: f64, digits: i32) -> f64 {
     let s = 10f64.powi(digits);
     (x * s).round() / s
 }
 
 /// `x` to `digits` decimals, down (for the limits it cuts to).
-fn floor_to(x: f64, digits: i32) -> f64 {
+pub(super) fn floor_to(x: f64, digits: i32) -> f64 {
     let s = 10f64.powi(digits);
     (x * s).floor() / s
 }
 
 /// `i` with each end cut to at most `m` in magnitude.
-fn cut(i: &Interval, m: f64) -> Interval {
+pub(super) fn cut(i: &Interval, m: f64) -> Interval {
     Interval {
         min: i.min.max(-m),
         max: i.max.min(m),

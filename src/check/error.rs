@@ -331,10 +331,14 @@ pub enum CheckError {
         help: String,
     },
 
-    #[error("the limits ask more of quadrotor \"{vehicle}\" than its tilt gives: {demand}")]
+    #[error("the limits ask more of {kind} \"{vehicle}\" than {capacity}: {demand}")]
     #[diagnostic(code(mission::limits_beyond_vehicle), severity(Warning))]
     LimitsBeyondVehicle {
+        /// `quadrotor` or `airship`.
+        kind: &'static str,
         vehicle: String,
+        /// What bounds it: "its tilt gives", "its lift and bank give".
+        capacity: &'static str,
         demand: String,
         #[label("{label}")]
         span: Span,

@@ -6,7 +6,7 @@ use super::error::CheckError;
 use super::items::{LimitSpans, Parts};
 use super::values::{fmt_num, Reader};
 use crate::ir::{
-    Control, Limits, Mission, Node, SegmentKind, Task, Track, Vehicle, VehicleKind, Wind,
+    Control, Interval, Limits, Mission, Node, SegmentKind, Task, Track, Vehicle, VehicleKind, Wind,
 };
 use crate::span::Span;
 use nalgebra::Vector3;
@@ -16,7 +16,7 @@ use std::f64::consts::FRAC_PI_2;
 /// Standard gravity, m/s^2.
 const G0: f64 = 9.80665;
 
-pub fn finish(r: &mut Reader<'_>, parts: Parts) -> Option<Mission> {
+pub fn finish(r: &mut Reader<'_>, mut parts: Parts) -> Option<Mission> {
     let head = Span::new(parts.span.start, parts.span.start + "mission".len());
     required(r, &parts, head);
     task_kind(r, &parts, head);
@@ -63,6 +63,22 @@ pub fn finish(r: &mut Reader<'_>, parts: Parts) -> Option<Mission> {
             super::capability::quadrotor_limits(r, name, q, limits, &parts.limit_spans);
         }
     }
+    if let (
+        Some(Vehicle {
+            kind: VehicleKind::Airship(a),
+            name,
+            ..
+        }),
+        Some(limits),
+    ) = (&vehicle, &mut limits)
+    {
+        let operating = match &parts.control {
+            Some(Some(c)) => c.operating_points.first().map(|o| o.speed_mps),
+            _ => None,
+        };
+        super::capability::airship_limits(r, name, a, limits, &parts.limit_spans, operating);
+        within_speed_range(&mut parts, limits.speed_mps);
+    }
     clear_of_obstacles(r, &parts);
     if let (Some(vehicle), Some(limits)) = (&vehicle, &limits) {
         reachable(r, &parts, vehicle, limits);
@@ -83,6 +99,18 @@ impl Parts {
         let base = self.base.iter().flatten().map(|n| ("base", n));
         base.chain(self.inspect.iter().map(|n| ("inspection point", n)))
             .chain(self.waypoints.iter().map(|n| ("waypoint", n)))
+    }
+}
+
+/// The base's and the points' speeds brought into `speed` (after a capability cut, whose
+/// warning says so).
+fn within_speed_range(parts: &mut Parts, speed: Interval) {
+    let base = parts.base.iter_mut().flatten();
+    for node in base
+        .chain(parts.inspect.iter_mut())
+        .chain(parts.waypoints.iter_mut())
+    {
+        node.config.speed_mps = node.config.speed_mps.clamp(speed.min, speed.max);
     }
 }
 

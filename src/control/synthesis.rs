@@ -9,7 +9,7 @@ use super::rclf::{
 };
 use super::riccati::solve_care;
 use crate::ir::{ControlLaw, Mission, VehicleKind};
-use crate::model::airship::{AeroParams, Airship};
+use crate::model::airship::envelope;
 use crate::model::kinematic::RateLimits;
 use crate::model::{Linearize, WindSample};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
@@ -122,10 +122,20 @@ pub fn airship_u_max(ir: &crate::ir::Airship) -> [f64; 3] {
     ]
 }
 
+/// Where the airship law is linearised: the mission's first operating point, else level flight
+/// at the cruise speed (`model::airship::envelope::cruise_speed_mps`, the one the airship is
+/// ballasted for and trims at zero attack) on the heading `heading_rad`.
+pub fn airship_operating_point(mission: &Mission, heading_rad: f64) -> (f64, f64, f64) {
+    mission.control.operating_points.first().map_or(
+        (0.0, heading_rad, envelope::cruise_speed_mps(mission)),
+        |o| (o.path_angle_rad, o.heading_rad, o.speed_mps),
+    )
+}
+
 /// The airship RCLF law of `mission` (thesis 4.49-4.54) at one operating point: the mission's
-/// first `operating_point`, or `fallback` (gamma, chi, V) when it gives none. The model is the
-/// mission's airship statically heavy by its zero-incidence lift at the operating speed
-/// ([`AeroParams::heavy_for_cruise`]: with neutral buoyancy its heading is uncontrollable at a
+/// first `operating_point`, or level flight at the cruise speed on `fallback`'s heading
+/// ([`airship_operating_point`]). The model is the mission's airship statically heavy by its
+/// zero-incidence lift at the cruise speed (`envelope::ballasted`: with neutral buoyancy its heading is uncontrollable at a
 /// wings-level trim, `docs/control.md`), trimmed there in calm air and linearised (4.55-4.60);
 /// `Q = diag(q_diag)` (4.61), `R = R_scale diag(1/u_max^2)` with `u_max` the actuator rate
 /// limits (4.62).
@@ -145,11 +155,10 @@ pub fn airship_law(
             });
         }
     }
-    let (gamma, chi, v) = control
-        .operating_points
-        .first()
-        .map_or(fallback, |o| (o.path_angle_rad, o.heading_rad, o.speed_mps));
-    let model = Airship::with_aero(ir, AeroParams::heavy_for_cruise(ir, v));
+    let (gamma, chi, v) = airship_operating_point(mission, fallback.1);
+    // Ballasted for the mission's cruise speed, whatever the operating point (one airship for
+    // every tour and re-plan).
+    let model = envelope::ballasted(ir, envelope::cruise_speed_mps(mission));
     let calm = WindSample::calm();
     let x = model.trim_state(&Vector3::zeros(), gamma, chi, v, &calm)?;
     let (a, b) = model.jacobians(&x, &SVector::zeros(), &calm);

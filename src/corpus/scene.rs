@@ -660,7 +660,8 @@ fn survey(rng: &mut Draw) -> Builder {
 
 impl Scene {
     /// An endurance for one to three tours: a nearest-neighbour tour of every point at the
-    /// vehicle's cruise speed with its dwells, split into tours, and at least twice the
+    /// vehicle's cruise speed with its dwells (a loiter's whole orbits for a vehicle that cannot
+    /// hover), split into tours, and at least twice the
     /// out-and-back to the farthest point.
     pub(crate) fn endurance_s(&self, p: &Profile, rng: &mut Draw) -> f64 {
         let v = p.cruise_mps();
@@ -676,7 +677,7 @@ impl Scene {
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .unwrap_or((0, 0.0));
             let q = left.swap_remove(k);
-            total += d / v + q.dwell_s + turn_s;
+            total += d / v + p.on_point_s(q.dwell_s) + turn_s;
             at = q.position_m;
         }
         total += (at - self.base.position_m).norm() / v;
@@ -684,7 +685,9 @@ impl Scene {
             .points
             .iter()
             .map(|q| {
-                2.0 * (q.position_m - self.base.position_m).norm() / v + q.dwell_s + 2.0 * turn_s
+                2.0 * (q.position_m - self.base.position_m).norm() / v
+                    + p.on_point_s(q.dwell_s)
+                    + 2.0 * turn_s
             })
             .fold(0.0, f64::max);
         let tours = rng.int(1, 3) as f64;

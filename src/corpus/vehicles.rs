@@ -2,6 +2,7 @@
 
 use super::scene::Region;
 use super::{num, Draw, Structure, Vehicle};
+use crate::model::airship::envelope;
 use std::fmt::Write;
 
 /// Standard gravity, m/s^2 (for a quadrotor's thrust).
@@ -20,12 +21,22 @@ pub(crate) struct Profile {
     pub vertical: Option<(f64, f64)>,
     /// The kind's fields of the `vehicle` block (mass, thrust, ...), one per line.
     fields: String,
+    /// For a vehicle that cannot hover, one orbit of its loiter (how it dwells), s.
+    pub loiter_orbit_s: Option<f64>,
 }
 
 impl Profile {
     /// The speed the vehicle crosses a scene at, for the endurance estimate.
     pub(crate) fn cruise_mps(&self) -> f64 {
         0.5 * (self.speed_min_mps + self.speed_max_mps)
+    }
+
+    /// The time a dwell of `dwell_s` takes: a loiter flies whole orbits, at least one.
+    pub(crate) fn on_point_s(&self, dwell_s: f64) -> f64 {
+        match self.loiter_orbit_s {
+            Some(orbit) if dwell_s > 0.0 => dwell_s.max(orbit),
+            _ => dwell_s,
+        }
     }
 
     pub(crate) fn planar(&self) -> bool {
@@ -66,14 +77,18 @@ pub(crate) fn profile(rng: &mut Draw, vehicle: Vehicle) -> Profile {
             } else {
                 None
             };
+            let speed_max = rng.uniform(3.0, 8.0).round().max(3.0);
+            let turn = [20.0, 30.0, 30.0, 45.0, 60.0][rng.below(5)];
             Profile {
                 vehicle,
                 speed_min_mps: speed_min,
-                speed_max_mps: rng.uniform(3.0, 8.0).round().max(3.0),
-                turn_rate_degps: [20.0, 30.0, 30.0, 45.0, 60.0][rng.below(5)],
+                speed_max_mps: speed_max,
+                turn_rate_degps: turn,
                 accel_mps2: [1.0, 1.25, 1.5, 2.0, 3.0][rng.below(5)],
                 vertical,
                 fields,
+                loiter_orbit_s: (vehicle == Vehicle::PointMass)
+                    .then(|| orbit_s(0.5 * (speed_min + speed_max), turn.to_radians())),
             }
         }
         Vehicle::Airship => {
@@ -85,17 +100,64 @@ pub(crate) fn profile(rng: &mut Draw, vehicle: Vehicle) -> Profile {
                 num(1750.0 * scale, 0),
                 num((10000.0 * scale).round(), 0)
             );
+            let speed_min = [3.0, 5.0, 6.0, 8.0][rng.below(4)];
+            let speed_max = [10.0, 12.0, 14.0][rng.below(3)];
+            let turn: f64 = [1.0, 1.5, 2.0][rng.below(3)];
+            // The turn its lift and bank give at the top speed (as `check` finds it, roughly:
+            // three quarters of the level turn of the reference model).
+            let airship = crate::model::airship::table_4_6();
+            let airship = crate::ir::Airship {
+                volume_m3: 2181.7 * scale,
+                mass_kg: 1750.0 * scale,
+                thrust_n: crate::ir::Interval {
+                    min: 0.0,
+                    max: 10000.0 * scale,
+                },
+                ..airship
+            };
+            // (At the fastest speed that trims level, as `check` cuts the top speed to it.)
+            let level_turn = |v: f64| {
+                let model = envelope::reference_model(&airship, v);
+                envelope::largest(
+                    |w| {
+                        envelope::Demand {
+                            path_angle_rad: 0.0,
+                            climb_rate_radps: 0.0,
+                            turn_rate_radps: w,
+                            accel_mps2: 0.0,
+                        }
+                        .flyable_at(&model, v)
+                    },
+                    1.0,
+                    1e-5,
+                )
+            };
+            let mut top = speed_max;
+            while level_turn(top).is_none() && top > speed_min {
+                top -= 0.1;
+            }
+            let flyable = level_turn(top).unwrap_or(0.0).max(0.1 * turn.to_radians());
             Profile {
                 vehicle,
-                speed_min_mps: [3.0, 5.0, 6.0, 8.0][rng.below(4)],
-                speed_max_mps: [10.0, 12.0, 14.0][rng.below(3)],
-                turn_rate_degps: [1.0, 1.5, 2.0][rng.below(3)],
+                speed_min_mps: speed_min,
+                speed_max_mps: speed_max,
+                turn_rate_degps: turn,
                 accel_mps2: [0.1, 0.2, 0.3][rng.below(3)],
                 vertical: Some((rng.uniform(5.0, 15.0).round(), rng.uniform(0.5, 2.0))),
                 fields,
+                loiter_orbit_s: Some(orbit_s(top, turn.to_radians().min(0.75 * flyable))),
             }
         }
     }
+}
+
+/// One orbit of a loiter at airspeed `v` and turn-rate limit `omega` (rad/s) in a wind of 30 %
+/// of `v`: the loiter's steepest turn is 0.7 of the limit (`plan::loiter::TURN_SHARE`), on the
+/// downwind side, so its radius is about `(v + w)^2 / (0.7 omega v)`; the orbit `2 pi r / v`.
+fn orbit_s(v: f64, omega: f64) -> f64 {
+    let w = 0.3 * v;
+    let r = (v + w).powi(2) / (crate::plan::loiter::TURN_SHARE * omega * v);
+    std::f64::consts::TAU * r / v
 }
 
 /// The `vehicle` block with its endurance, reserve and turnaround.

@@ -197,6 +197,52 @@ pub struct Node {
     /// `speed_mps` and `path_angle_rad` are then not flown. Absent reads as `false`.
     #[serde(default)]
     pub hover: bool,
+    /// How a vehicle that cannot hover flies the dwell: whole orbits of a ground-fixed circle
+    /// from the point back to it, `duration_s` in all (the time the tour gives the point).
+    /// Absent for a hovering vehicle and a node without dwell.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loiter: Option<Loiter>,
+}
+
+/// A planned loiter (`plan::loiter`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Loiter {
+    pub centre_m: [Real; 3],
+    pub radius_m: Real,
+    /// Seen from above: counter-clockwise (to the left) or clockwise.
+    pub direction: LoiterDirection,
+    pub orbits: u32,
+    pub airspeed_mps: Real,
+    /// The horizontal wind it was planned in.
+    pub wind_mps: [Real; 3],
+    pub duration_s: Real,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum LoiterDirection {
+    CounterClockwise,
+    Clockwise,
+}
+
+impl Loiter {
+    pub fn of(l: &crate::plan::loiter::Loiter) -> Self {
+        let v = |x: &nalgebra::Vector3<f64>| [Real(x.x), Real(x.y), Real(x.z)];
+        Loiter {
+            centre_m: v(&l.centre_m),
+            radius_m: Real(l.radius_m),
+            direction: if l.counter_clockwise {
+                LoiterDirection::CounterClockwise
+            } else {
+                LoiterDirection::Clockwise
+            },
+            orbits: u32::try_from(l.orbits).unwrap_or(u32::MAX),
+            airspeed_mps: Real(l.airspeed_mps),
+            wind_mps: v(&l.wind_mps),
+            duration_s: Real(l.duration_s),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -369,6 +415,7 @@ pub fn document(plan: &Plan) -> Document {
                     speed_mps: Real(n.config.speed_mps),
                     dwell_s: Real(n.dwell_s),
                     hover: plan.stops() && n.role != NodeRole::Waypoint,
+                    loiter: n.loiter.as_ref().map(Loiter::of),
                 }
             })
             .collect(),

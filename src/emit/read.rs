@@ -241,6 +241,24 @@ pub(super) fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
 }
 
+/// Two loiters equal to the reader's rounding ([`same`]).
+fn same_loiter(a: Option<&json::Loiter>, b: Option<&json::Loiter>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            let v = |x: &[Real; 3], y: &[Real; 3]| (0..3).all(|k| same(x[k].0, y[k].0));
+            v(&a.centre_m, &b.centre_m)
+                && same(a.radius_m.0, b.radius_m.0)
+                && a.direction == b.direction
+                && a.orbits == b.orbits
+                && same(a.airspeed_mps.0, b.airspeed_mps.0)
+                && v(&a.wind_mps, &b.wind_mps)
+                && same(a.duration_s.0, b.duration_s.0)
+        }
+        _ => false,
+    }
+}
+
 /// The plan's nodes, checked against the mission's (module doc, 4).
 fn nodes(doc: &Document, mission: &Mission) -> Result<Vec<PlanNode>, EmitError> {
     let mut expected: Vec<(&IrNode, NodeRole)> = vec![(&mission.base, NodeRole::Base)];
@@ -309,7 +327,7 @@ fn nodes(doc: &Document, mission: &Mission) -> Result<Vec<PlanNode>, EmitError> 
                 Some(ir),
             ));
         }
-        out.push(PlanNode {
+        let mut planned = PlanNode {
             name: node.name.clone(),
             role,
             config: crate::ir::Configuration {
@@ -319,7 +337,26 @@ fn nodes(doc: &Document, mission: &Mission) -> Result<Vec<PlanNode>, EmitError> 
                 speed_mps: node.speed_mps.0,
             },
             dwell_s: node.dwell_s.0,
-        });
+            loiter: None,
+        };
+        // The loiter is the planner's for this mission (`plan::loiter::for_node`).
+        planned.loiter = crate::plan::loiter::for_node(mission, &planned);
+        let written = planned.loiter.as_ref().map(json::Loiter::of);
+        if !same_loiter(node.loiter.as_ref(), written.as_ref()) {
+            return Err(mismatch(
+                format!(
+                    "`{}` has {} in the plan",
+                    ir.name,
+                    if written.is_some() {
+                        "another loiter"
+                    } else {
+                        "a loiter the planner does not give it"
+                    }
+                ),
+                Some(ir),
+            ));
+        }
+        out.push(planned);
     }
     Ok(out)
 }

@@ -97,7 +97,7 @@ fn tour_timing(plan: &Plan, mission: &Mission, k: usize, start_s: f64) -> Result
         clock_s = leg.start_s
             + leg.trajectory.duration_s()
             + leg.arrival_yaw_s
-            + plan.nodes[leg.to].dwell_s;
+            + plan.nodes[leg.to].on_point_s();
     }
     let flight_s = clock_s - start_s;
     if !same(tour.flight_time_s, flight_s) {

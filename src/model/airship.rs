@@ -42,6 +42,8 @@
 //! The model is singular at V = 0 and gamma = +-90 deg; the checked limits keep V > 0 and
 //! |gamma| < 90 deg.
 
+pub mod envelope;
+
 use super::{Dynamics, Linearize, WindSample, G0, RHO_SEA_LEVEL};
 use crate::ir::{self, Interval};
 use nalgebra::{SMatrix, SVector, Vector3};

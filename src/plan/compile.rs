@@ -15,6 +15,7 @@
 
 use super::collocation::{self, CollocationError};
 use super::geometric::{self, GeometricError};
+use super::loiter::Loiter;
 use super::matrix;
 use super::track::TrackReference;
 use super::{hover, suggest, LegProblem, Sample, Trajectory};
@@ -129,6 +130,15 @@ pub struct PlanNode {
     pub role: NodeRole,
     pub config: Configuration,
     pub dwell_s: f64,
+    /// The loiter that flies the dwell of a vehicle that cannot hover (`plan::loiter`).
+    pub loiter: Option<Loiter>,
+}
+
+impl PlanNode {
+    /// The time the plan gives the node: its loiter's whole orbits, else its dwell.
+    pub fn on_point_s(&self) -> f64 {
+        self.loiter.map_or(self.dwell_s, |l| l.duration_s)
+    }
 }
 
 /// One flight: node indices in visiting order, and the legs between them.
@@ -351,6 +361,7 @@ pub fn compile_with_progress(
         role: NodeRole::Base,
         config: mission.base.config,
         dwell_s: mission.base.dwell_s,
+        loiter: None,
     };
     let mut nodes = vec![base];
     let mut matrix_seconds = None;
@@ -362,6 +373,7 @@ pub fn compile_with_progress(
         }
         Task::Inspect(points) => {
             nodes.extend(super::tours::inspection_nodes(points));
+            super::loiter::attach(mission, &mut nodes);
             let (tours, times) = super::tours::inspection_tours(mission, &nodes, &wind, progress)?;
             matrix_seconds = Some(times.seconds);
             (tours, None)
@@ -404,6 +416,7 @@ fn node(n: &ir::Node, role: NodeRole) -> PlanNode {
         role,
         config: n.config,
         dwell_s: n.dwell_s,
+        loiter: None,
     }
 }
 
@@ -522,8 +535,10 @@ pub(crate) fn fly_tour_with(
         let (from, to) = (w[0], w[1]);
         let planned = leg(from, to, clock_s)?;
         let start_s = clock_s + planned.departure_yaw_s;
-        clock_s =
-            start_s + planned.trajectory.duration_s() + planned.arrival_yaw_s + nodes[to].dwell_s;
+        clock_s = start_s
+            + planned.trajectory.duration_s()
+            + planned.arrival_yaw_s
+            + nodes[to].on_point_s();
         legs.push(Leg {
             from,
             to,
@@ -696,10 +711,7 @@ fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<Controll
         VehicleKind::Airship(ir) => {
             let fallback = samples.first().copied().unwrap_or((0.0, 0.0, 1.0));
             let law = synthesis::airship_law(mission, fallback)?;
-            let (gamma, chi, v) = c
-                .operating_points
-                .first()
-                .map_or(fallback, |o| (o.path_angle_rad, o.heading_rad, o.speed_mps));
+            let (gamma, chi, v) = synthesis::airship_operating_point(mission, fallback.1);
             Ok(ControllerPlan {
                 q: diag(&c.q_diag),
                 r: r_weights(c.r_scale, &synthesis::airship_u_max(ir)),
@@ -779,7 +791,7 @@ pub(crate) mod tests {
             clock = leg.start_s
                 + leg.trajectory.duration_s()
                 + leg.arrival_yaw_s
-                + plan.nodes[leg.to].dwell_s;
+                + plan.nodes[leg.to].on_point_s();
         }
         clock
     }

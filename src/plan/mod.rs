@@ -17,6 +17,7 @@ pub mod collocation;
 pub mod compile;
 pub mod geometric;
 pub mod hover;
+pub mod loiter;
 pub mod matrix;
 pub mod suggest;
 pub mod tours;

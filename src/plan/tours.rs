@@ -356,7 +356,7 @@ fn routing_instance(
         .iter()
         .map(|r| r.iter().map(|x| x.unwrap_or(forbidden)).collect())
         .collect();
-    let service: Vec<f64> = nodes.iter().map(|n| n.dwell_s).collect();
+    let service: Vec<f64> = nodes.iter().map(PlanNode::on_point_s).collect();
     let instance = route::Instance::new(matrix, service)?;
     match endurance {
         Some(limit) => instance.with_max_duration(limit),
@@ -498,10 +498,11 @@ fn unservable(
     ) else {
         return PlanError::Route(e);
     };
-    let round_trip_s = out + point.dwell_s + back;
+    let round_trip_s = out + point.on_point_s() + back;
     // The endurance suggested serves every point alone (not only this one: with just enough
     // for it, the next point out of reach would be refused in turn).
-    let alone = |k: usize| Some(travel[0].get(k).copied()?? + nodes[k].dwell_s + travel[k][0]?);
+    let alone =
+        |k: usize| Some(travel[0].get(k).copied()?? + nodes[k].on_point_s() + travel[k][0]?);
     let worst_s = (1..nodes.len())
         .filter_map(alone)
         .fold(round_trip_s, f64::max);
@@ -667,6 +668,7 @@ pub fn inspection_nodes(points: &[crate::ir::Node]) -> impl Iterator<Item = Plan
         role: NodeRole::Inspect,
         config: p.config,
         dwell_s: p.dwell_s,
+        loiter: None,
     })
 }
 
@@ -761,6 +763,7 @@ mission "five points" {
             role: NodeRole::Base,
             config: mission.base.config,
             dwell_s: 0.0,
+            loiter: None,
         })
         .chain(inspection_nodes(points))
         .collect();

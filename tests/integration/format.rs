@@ -270,7 +270,7 @@ fn layout_mutations_of_the_examples_format_to_a_fixed_point_of_the_same_tree() {
     let mut parsed = 0;
     for path in example_files() {
         let source = std::fs::read_to_string(&path).expect("readable");
-        for _ in 0..40 {
+        for _ in 0..60 {
             let mut text = source.clone();
             for _ in 0..1 + rng.below(6) {
                 let mut at = rng.below(text.len() + 1);
@@ -304,5 +304,5 @@ fn layout_mutations_of_the_examples_format_to_a_fixed_point_of_the_same_tree() {
         }
     }
     // Most insertions land between tokens; enough of them must parse to test anything.
-    assert!(parsed > 50, "only {parsed} mutated texts parsed");
+    assert!(parsed > 60, "only {parsed} mutated texts parsed");
 }

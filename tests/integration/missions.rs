@@ -98,11 +98,12 @@ pub(crate) fn check_points(mission: &Mission, plan: &Plan) -> Result<(), String>
         for &i in interior {
             seen[i] += 1;
         }
-        // Flight time from the legs themselves: yaw, trajectory and dwell at the arrival.
+        // Flight time from the legs themselves: yaw, trajectory and the time on the arrival point
+        // (its dwell, or the loiter of whole orbits that covers it).
         let flown: f64 = tour
             .legs
             .iter()
-            .map(|l| l.flight_s() + plan.nodes[l.to].dwell_s)
+            .map(|l| l.flight_s() + plan.nodes[l.to].on_point_s())
             .sum();
         // Sums of ~100 s terms: rounding well under 1e-9 s.
         if (flown - tour.flight_time_s).abs() > 1e-6 {

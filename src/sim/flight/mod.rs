@@ -21,7 +21,6 @@
 //!   vehicle is.
 
 mod hover;
-mod loiter;
 pub mod reference;
 pub mod supervisor;
 pub mod vehicle;
@@ -40,7 +39,7 @@ use crate::model::quadrotor::Quadrotor;
 use crate::model::WindSample;
 use crate::plan::compile::{NodeRole, Plan, Tour};
 use crate::plan::track::TrackReference;
-use crate::plan::{geometric, LegProblem, Trajectory};
+use crate::plan::{geometric, loiter, LegProblem, Trajectory};
 use crate::wind::WindField;
 use nalgebra::Vector3;
 
@@ -912,18 +911,24 @@ fn fly_tour(
             let until = t + target_node.dwell_s;
             let measured = ctx.measure(&v, t);
             let w = ctx.truth.truth(t, &measured.position_m);
-            // A vehicle that cannot hover loiters on a ground-fixed circle through the point
-            // for whole orbits (`loiter`).
-            let circle = (!hovers).then(|| PathReference {
-                trajectory: loiter::ground_fixed(
-                    mission,
-                    &target.position_m,
-                    &measured.config,
-                    w,
-                    target_node.dwell_s,
-                ),
-                origin_s: t,
-                wind: PlanningWind::Constant(w),
+            // A vehicle that cannot hover flies the plan's loiter (`plan::loiter`); where the
+            // plan has none (its airspeed cannot beat the forecast), it circles in the air mass.
+            let circle = (!hovers).then(|| match &target_node.loiter {
+                Some(l) => PathReference {
+                    trajectory: l.trajectory(&target.position_m),
+                    origin_s: t,
+                    wind: PlanningWind::Constant(l.wind_mps),
+                },
+                None => PathReference {
+                    trajectory: loiter::in_air_mass(
+                        mission,
+                        &measured.config,
+                        w,
+                        target_node.dwell_s,
+                    ),
+                    origin_s: t,
+                    wind: PlanningWind::Constant(w),
+                },
             });
             let until = circle.as_ref().map_or(until, PathReference::end_s);
             v.reset_virtual(&measured.config);

@@ -1,13 +1,17 @@
 //! The dwell of a vehicle that cannot hover (point mass, airship): a loiter on a circle fixed
 //! over the ground through the point, as fixed-wing autopilots orbit a point in the wind
-//! (ArduPilot's LOITER_TURNS, PX4's orbit), planned when the vehicle reaches the point: its
-//! circle (radius, side), its entry (tangent to the vehicle's ground track at the point) and its
-//! exit (back at the point after whole orbits, along the same track). In a wind `w` the air
-//! heading must turn faster on the downwind side; the radius is the smallest whose steepest turn
-//! is [`TURN_SHARE`] of the turn-rate limit. Of the two circles tangent to the track (left and
-//! right), the one that keeps the obstacles' clearance is flown (the one farther from them when
-//! neither does, and the report's clearance then says so). When the airspeed cannot beat the
-//! wind, the old loiter in the air mass is the fallback ([`in_air_mass`]).
+//! (ArduPilot's LOITER_TURNS, PX4's orbit). It is planned with the plan ([`for_node`]): its
+//! circle (centre, radius, direction), its entry (at the point, tangent to the vehicle's ground
+//! track there) and its exit (back at the point after whole orbits, along the same track), in
+//! the forecast wind at the point at the mission's start (the wind the travel-time matrix is
+//! priced in). Its duration, whole orbits as close to the dwell as they come and at least one,
+//! is the time the plan gives the point (`PlanNode::on_point_s`). In a wind `w` the air heading
+//! must turn faster on the downwind side; the radius is the smallest whose steepest turn is
+//! [`TURN_SHARE`] of the turn-rate limit. Of the two circles tangent to the track (left and
+//! right), the one that keeps the obstacles' clearance is flown (else a circle through the
+//! point with its centre in another direction; the one farther from them when none does, and
+//! the report's clearance then says so). When the airspeed cannot beat the wind there is no
+//! ground-fixed loiter: the vehicle circles in the air mass for the dwell ([`in_air_mass`]).
 //!
 //! Geometry, for a ground circle of radius `r` and unit tangent `t(theta)` at the angle `theta`
 //! about its centre: the ground speed `s` with air speed `V` solves `|s t - w| = V`,
@@ -15,8 +19,11 @@
 //! of `s t - w`, so `chi' = (d chi / d theta) s / r`, and `r = max |d chi / d theta| s / omega`
 //! for a largest rate `omega`.
 
+use super::compile::{NodeRole, PlanNode};
+use super::hover::hovers;
+use super::{Sample, Trajectory};
 use crate::ir::{Configuration, Mission, Obstacles};
-use crate::plan::{Sample, Trajectory};
+use crate::wind::WindField;
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
@@ -31,15 +38,52 @@ const CENTRE_DIRECTIONS: usize = 16;
 /// Angular steps of the circle's construction (and its samples per orbit).
 const STEPS: usize = 360;
 
-/// The loiter for a dwell of `dwell_s` at `point` for a vehicle flying `c` (measured there) in
-/// the wind `w` (held constant): whole orbits, at least one, as close to the dwell as they come.
-pub fn ground_fixed(
+/// A planned loiter: whole orbits of a ground circle from the point back to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Loiter {
+    /// The circle's centre, m (at the point's altitude).
+    pub centre_m: Vector3<f64>,
+    pub radius_m: f64,
+    /// Counter-clockwise seen from above (to the left), else clockwise.
+    pub counter_clockwise: bool,
+    pub orbits: usize,
+    /// The airspeed it is flown at, m/s.
+    pub airspeed_mps: f64,
+    /// The wind it is planned in (horizontal), m/s.
+    pub wind_mps: Vector3<f64>,
+    /// Whole orbits' time, s.
+    pub duration_s: f64,
+}
+
+/// The loiter the plan gives `node`: for a vehicle that cannot hover, at an inspection point
+/// with a dwell, in the forecast wind there at the mission's start. `None` otherwise, and when
+/// the vehicle cannot beat that wind (it then circles in the air mass for the dwell).
+pub fn for_node(mission: &Mission, node: &PlanNode) -> Option<Loiter> {
+    if hovers(mission) || node.role != NodeRole::Inspect || node.dwell_s <= 0.0 {
+        return None;
+    }
+    let p = node.config.position_m;
+    let w = WindField::new(&mission.wind).forecast(0.0, &p);
+    plan(mission, &p, &node.config, w, node.dwell_s)
+}
+
+/// Each node's loiter ([`for_node`]).
+pub fn attach(mission: &Mission, nodes: &mut [PlanNode]) {
+    for n in nodes {
+        n.loiter = for_node(mission, n);
+    }
+}
+
+/// The loiter for a dwell of `dwell_s` at `point` for a vehicle arriving in configuration `c`
+/// in the wind `w` (held constant): whole orbits, at least one, as close to the dwell as they
+/// come. `None` when the airspeed cannot beat the wind or the turn rate is zero.
+pub fn plan(
     mission: &Mission,
     point: &Vector3<f64>,
     c: &Configuration,
     w: Vector3<f64>,
     dwell_s: f64,
-) -> Trajectory {
+) -> Option<Loiter> {
     let l = &mission.limits;
     let wh = Vector3::new(w.x, w.y, 0.0);
     // The airspeed: the point's, raised to beat the wind by 30 % where the limits allow.
@@ -49,7 +93,7 @@ pub fn ground_fixed(
         .clamp(l.speed_mps.min, l.speed_mps.max);
     let omega = TURN_SHARE * l.turn_rate_radps.max.min(-l.turn_rate_radps.min);
     if v <= 1.05 * wh.norm() || omega <= 0.0 {
-        return in_air_mass(mission, c, w, dwell_s);
+        return None;
     }
     // The ground track at the point: the air velocity plus the wind, level.
     let air = Vector3::new(c.heading_rad.cos(), c.heading_rad.sin(), 0.0) * v;
@@ -83,11 +127,36 @@ pub fn ground_fixed(
         let i = clear.unwrap_or_else(|| {
             (0..candidates.len())
                 .max_by(|&i, &j| clearance[i].total_cmp(&clearance[j]))
-                .expect("candidates")
+                .unwrap_or(0)
         });
         &candidates[i]
     };
-    best.trajectory(v, &wh, dwell_s, c.position_m.z)
+    let orbit_s = best.orbit_s(v, &wh);
+    let orbits = ((dwell_s / orbit_s).round() as usize).max(1);
+    Some(Loiter {
+        centre_m: best.centre,
+        radius_m: best.radius_m,
+        counter_clockwise: best.side > 0.0,
+        orbits,
+        airspeed_mps: v,
+        wind_mps: wh,
+        duration_s: orbits as f64 * orbit_s,
+    })
+}
+
+impl Loiter {
+    /// The loiter's reference from the point back to it, sampled every [`STEPS`]-th of a turn
+    /// (times from 0).
+    pub fn trajectory(&self, point: &Vector3<f64>) -> Trajectory {
+        let d = point - self.centre_m;
+        let circle = Circle {
+            centre: self.centre_m,
+            radius_m: self.radius_m,
+            theta0: d.y.atan2(d.x),
+            side: if self.counter_clockwise { 1.0 } else { -1.0 },
+        };
+        circle.trajectory(self.airspeed_mps, &self.wind_mps, self.orbits, point.z)
+    }
 }
 
 /// One ground circle through the point, its centre along `normal` from it, flown
@@ -158,17 +227,21 @@ impl Circle {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// Whole orbits from the point back to it, sampled every [`STEPS`]-th of a turn.
-    fn trajectory(&self, v: f64, w: &Vector3<f64>, dwell_s: f64, z: f64) -> Trajectory {
+    /// One orbit's time: the integral of r / s over the angle (midpoint rule, the steps of
+    /// [`Circle::trajectory`]).
+    fn orbit_s(&self, v: f64, w: &Vector3<f64>) -> f64 {
         let h = TAU / STEPS as f64;
-        // One orbit's time: the integral of r / s over the angle (midpoint rule).
-        let orbit_s: f64 = (0..STEPS)
+        (0..STEPS)
             .map(|k| {
                 let theta = self.theta0 + self.side * h * (k as f64 + 0.5);
                 self.radius_m * h / ground_speed_heading(theta, self.side, v, w).0
             })
-            .sum();
-        let orbits = ((dwell_s / orbit_s).round() as usize).max(1);
+            .sum()
+    }
+
+    /// `orbits` whole orbits from the point back to it, sampled every [`STEPS`]-th of a turn.
+    fn trajectory(&self, v: f64, w: &Vector3<f64>, orbits: usize, z: f64) -> Trajectory {
+        let h = TAU / STEPS as f64;
         let mut samples = Vec::with_capacity(orbits * STEPS + 1);
         let mut t = 0.0;
         let mut chi_unwrapped: Option<f64> = None;
@@ -204,7 +277,7 @@ impl Circle {
 /// The fallback: circles to the left in the air mass through `c`, at its speed, at the turn
 /// rate that closes one circle in `duration_s` (kept between half the turn-rate limit and the
 /// limit, so a long dwell flies several tighter circles), drifting with the wind `w`.
-fn in_air_mass(
+pub fn in_air_mass(
     mission: &Mission,
     c: &Configuration,
     w: Vector3<f64>,
@@ -252,7 +325,7 @@ mod tests {
     /// A point mass of 4 m/s top speed and a 30 deg/s turn rate (the example's vehicle with
     /// other limits).
     fn mission() -> Mission {
-        let mut m = crate::check_source(include_str!("../../../missions/example-3-1.mission"))
+        let mut m = crate::check_source(include_str!("../../missions/example-3-1.mission"))
             .mission
             .expect("the example checks");
         m.limits.speed_mps.max = 4.0;
@@ -277,7 +350,9 @@ mod tests {
         let m = mission();
         let c = config(0.3, 3.0);
         let omega = TURN_SHARE * 30f64.to_radians();
-        let t = ground_fixed(&m, &c.position_m, &c, Vector3::zeros(), 100.0);
+        let t = plan(&m, &c.position_m, &c, Vector3::zeros(), 100.0)
+            .unwrap()
+            .trajectory(&c.position_m);
         let r = 3.0 / omega;
         let orbit_s = TAU * r / 3.0;
         let first = t.samples[0].position_m;
@@ -306,7 +381,9 @@ mod tests {
         let m = mission();
         let c = config(1.0, 3.0);
         let w = Vector3::new(2.0, 0.0, 0.0);
-        let t = ground_fixed(&m, &c.position_m, &c, w, 60.0);
+        let t = plan(&m, &c.position_m, &c, w, 60.0)
+            .unwrap()
+            .trajectory(&c.position_m);
         let mut steepest = 0.0f64;
         for p in t.samples.windows(2) {
             let dt = p[1].t_s - p[0].t_s;
@@ -327,6 +404,33 @@ mod tests {
         );
     }
 
+    /// The plan's loiter of an inspection point with a dwell is its whole orbits, and the time
+    /// the plan gives the point; a waypoint (no dwell) has none.
+    #[test]
+    fn the_plan_gives_a_point_its_loiters_whole_orbits() {
+        let m = mission();
+        let c = config(0.3, 3.0);
+        let mut node = PlanNode {
+            name: "p".into(),
+            role: NodeRole::Inspect,
+            config: c,
+            dwell_s: 100.0,
+            loiter: None,
+        };
+        let l = for_node(&m, &node).expect("a point mass loiters");
+        let orbit_s = l.duration_s / l.orbits as f64;
+        // Whole orbits nearest the dwell: within half an orbit of it.
+        assert!((l.duration_s - 100.0).abs() <= 0.5 * orbit_s + 1e-9);
+        node.loiter = Some(l);
+        assert!((node.on_point_s() - l.duration_s).abs() < 1e-12);
+        // Its trajectory closes at the point after the planned time (1e-6 s: the sum of 360
+        // midpoint steps per orbit against the same sum).
+        let t = l.trajectory(&c.position_m);
+        assert!((t.duration_s() - l.duration_s).abs() < 1e-6);
+        node.role = NodeRole::Waypoint;
+        assert!(for_node(&m, &node).is_none());
+    }
+
     /// A wall 3 m beside the point across the track: the tangent circles run into it, so the
     /// loiter flown is one through the point that keeps the clearance.
     #[test]
@@ -344,7 +448,9 @@ mod tests {
             span: Span::new(0, 0),
         });
         let c = config(std::f64::consts::FRAC_PI_2, 3.0);
-        let t = ground_fixed(&m, &c.position_m, &c, Vector3::zeros(), 60.0);
+        let t = plan(&m, &c.position_m, &c, Vector3::zeros(), 60.0)
+            .unwrap()
+            .trajectory(&c.position_m);
         let northmost = t
             .samples
             .iter()
