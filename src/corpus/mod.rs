@@ -18,6 +18,7 @@
 //!
 //! The generator knows nothing of the planner: it must not be tuned to it. Change the seeds.
 
+pub mod large;
 mod scene;
 mod vehicles;
 

@@ -8,6 +8,8 @@
 //!   collocation warm-started from the fast leg; `fast`: the geometric generator), planned with
 //!   the forecast wind of its start time; legs follow each other without pause.
 //! - Inspection missions: routed tours (`plan::tours`: matrix, routing, refinement).
+//! - Before any work: a mission whose travel-time matrices would exceed `matrix::MAX_LEGS` legs
+//!   is refused (`plan::matrix_too_large`, `docs/performance.md`).
 //!
 //! Controller: the kinematic RCLF law for point-mass and quadrotor vehicles (the quadrotor's
 //! autopilot is fed by it, `docs/control.md`), with the mission's operating points or points
@@ -23,7 +25,7 @@ use crate::control::synthesis;
 use crate::ir::digest::MissionDigest;
 use crate::ir::{self, Configuration, Mission, Task, TrajectoryMethod, VehicleKind};
 use crate::wind::WindField;
-use miette::Diagnostic;
+use miette::{Diagnostic, SourceSpan};
 use nalgebra::{DMatrix, Vector3};
 use thiserror::Error;
 
@@ -258,6 +260,34 @@ pub enum PlanError {
         #[help]
         help: String,
     },
+    #[error(
+        "the travel-time matrix is too large: {} nodes (the base and {} points) make {} legs{}, each a call of the fast generator, more than the planner's limit of {} (at about {} ms of CPU a leg among obstacles, {} of work)",
+        thousands(*nodes),
+        thousands(nodes - 1),
+        thousands(*legs),
+        if *matrices > 1 { format!(" in {matrices} forecast segments (a matrix each)") } else { String::new() },
+        thousands(*limit),
+        matrix::LEG_CPU_S * 1e3,
+        duration(*legs as f64 * matrix::LEG_CPU_S)
+    )]
+    #[diagnostic(code(plan::matrix_too_large))]
+    MatrixTooLarge {
+        /// The base and the points.
+        nodes: usize,
+        /// Matrices (one per forecast segment of an inspection mission).
+        matrices: usize,
+        /// Legs over every matrix.
+        legs: usize,
+        /// `plan::matrix::MAX_LEGS`.
+        limit: usize,
+        /// The most points within the limit, with this forecast.
+        max_points: usize,
+        /// The first point beyond `max_points`.
+        #[label("point {} of {}: the limit is passed here", thousands(max_points + 1), thousands(nodes - 1))]
+        span: Option<SourceSpan>,
+        #[help]
+        help: String,
+    },
 }
 
 impl PlanError {
@@ -346,6 +376,7 @@ pub fn compile_with_progress(
     progress: &dyn Fn(Progress),
 ) -> Result<Plan, PlanError> {
     let wind = WindField::new(&mission.wind);
+    within_matrix_limit(mission, &wind, matrix::MAX_LEGS)?;
     let base = PlanNode {
         name: mission.base.name.clone(),
         role: NodeRole::Base,
@@ -396,6 +427,73 @@ pub fn compile_with_progress(
         controller,
         supervision: mission.supervision,
     })
+}
+
+/// Refuses, before any work, a mission whose travel-time matrices exceed `max_legs` entries
+/// (`plan::matrix_too_large`), pointing at the first point beyond the limit.
+fn within_matrix_limit(
+    mission: &Mission,
+    wind: &WindField,
+    max_legs: usize,
+) -> Result<(), PlanError> {
+    let size = matrix::size(mission, wind);
+    if size.legs <= max_legs {
+        return Ok(());
+    }
+    let max_points = size.max_points(max_legs);
+    let span = match &mission.task {
+        Task::Inspect(points) | Task::Waypoints(points) => points.get(max_points),
+        Task::Track(_) => None,
+    }
+    .map(|p| p.span.into());
+    let steady = matrix::Size {
+        matrices: 1,
+        ..size
+    };
+    let steps = if size.matrices > 1 {
+        format!(
+            "; a steady forecast (one matrix) allows {}",
+            thousands(steady.max_points(max_legs))
+        )
+    } else {
+        String::new()
+    };
+    Err(PlanError::MatrixTooLarge {
+        nodes: size.nodes,
+        matrices: size.matrices,
+        legs: size.legs,
+        limit: max_legs,
+        max_points,
+        span,
+        help: format!(
+            "the matrices grow as the square of the points: split the mission into missions of at most {} points each (by structure, span or area, each with its base), or inspect fewer points{steps}",
+            thousands(max_points)
+        ),
+    })
+}
+
+/// A CPU time in words: hours from two hours up, else minutes, else seconds.
+fn duration(seconds: f64) -> String {
+    if seconds >= 7_200.0 {
+        format!("some {:.0} hours", seconds / 3_600.0)
+    } else if seconds >= 120.0 {
+        format!("some {:.0} minutes", seconds / 60.0)
+    } else {
+        format!("some {seconds:.0} s")
+    }
+}
+
+/// `n` with a comma every three digits: `25,005,000`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (k, c) in digits.chars().enumerate() {
+        if k > 0 && (digits.len() - k) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
 }
 
 fn node(n: &ir::Node, role: NodeRole) -> PlanNode {
@@ -747,6 +845,53 @@ fn reduce(m: &DMatrix<f64>, keep: &[usize]) -> DMatrix<f64> {
 pub(crate) mod tests {
     use super::*;
     use crate::plan::trajectory::{verify, Tolerance};
+
+    #[test]
+    fn thousands_are_separated_by_commas() {
+        let cases = [
+            (0, "0"),
+            (999, "999"),
+            (1_000, "1,000"),
+            (50_010_000, "50,010,000"),
+        ];
+        for (n, text) in cases {
+            assert_eq!(thousands(n), text);
+        }
+    }
+
+    #[test]
+    fn waypoints_beyond_the_limit_are_refused_at_the_first_one_past_it() {
+        let mut source = String::from(
+            "mission \"w\" {\n  vehicle \"v\" point_mass {\n  }\n  limits {\n    speed 1 m/s .. 5 m/s\n    turn_rate -30 deg/s .. 30 deg/s\n    accel -1 m/s^2 .. 1 m/s^2\n  }\n  base \"b\" at (0, 0, 0) m heading 0 deg speed 1 m/s\n",
+        );
+        for k in 0..600 {
+            source.push_str(&format!(
+                "  waypoint \"w{k}\" at ({}, 0, 0) m heading 0 deg speed 1 m/s\n",
+                10 * (k + 1)
+            ));
+        }
+        source.push_str("}\n");
+        let mission = crate::check_source(&source).mission.expect("checks");
+        let wind = WindField::new(&mission.wind);
+        // One matrix of 601 nodes: 360,600 legs; 500 waypoints make 250,500, 499 make 249,500.
+        let Err(PlanError::MatrixTooLarge {
+            matrices,
+            legs,
+            max_points,
+            span,
+            ..
+        }) = within_matrix_limit(&mission, &wind, matrix::MAX_LEGS)
+        else {
+            panic!("refused");
+        };
+        assert_eq!((matrices, legs, max_points), (1, 360_600, 499));
+        let span = span.expect("a label");
+        assert!(source[span.offset()..].starts_with("waypoint \"w499\""));
+        assert!(within_matrix_limit(&mission, &wind, 360_600).is_ok());
+        assert_eq!(duration(360_600.0 * matrix::LEG_CPU_S), "some 15 minutes");
+        assert_eq!(duration(50_010_000.0 * matrix::LEG_CPU_S), "some 35 hours");
+        assert_eq!(duration(30.0), "some 30 s");
+    }
 
     /// Checks a tour's legs: each starts when the previous arrived plus its dwell, and passes
     /// `verify` on its own leg problem. Returns the arrival time after the last dwell.

@@ -20,6 +20,63 @@ use crate::wind::WindField;
 use rayon::prelude::*;
 use std::sync::OnceLock;
 
+/// The most entries (legs) the planner computes over the travel-time matrices of a mission,
+/// every forecast segment's together: beyond, `plan::compile` refuses before any work
+/// (`plan::matrix_too_large`). The matrices grow as the square of the points, each entry a
+/// call of the fast generator. On the generated viaduct (`corpus::large`, a quadrotor stopping
+/// at points among 20 piers and a deck) a plan costs 2.5-4 ms of CPU per leg (25 to 200
+/// points), so the limit is about 10-15 minutes of CPU: 499 points in a steady forecast, 353
+/// with one step (`docs/performance.md`, "Large missions").
+pub const MAX_LEGS: usize = 250_000;
+
+/// The CPU time of one leg of a plan among obstacles, s: the least of the figures behind
+/// [`MAX_LEGS`], for the refusal's estimate of the work it spares.
+pub const LEG_CPU_S: f64 = 2.5e-3;
+
+/// The size of a mission's travel-time matrices, known before any is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Size {
+    /// Rows (and columns): the base and the points.
+    pub nodes: usize,
+    /// One matrix per forecast segment for an inspection mission; one for waypoints (the
+    /// plan's record); none for a track.
+    pub matrices: usize,
+    /// Entries off the diagonal, over every matrix: `matrices * nodes * (nodes - 1)`.
+    pub legs: usize,
+}
+
+impl Size {
+    /// The most points (nodes less the base) whose matrices stay within `max_legs`.
+    pub fn max_points(&self, max_legs: usize) -> usize {
+        let per_matrix = max_legs / self.matrices.max(1);
+        // The largest n with n (n - 1) <= per_matrix, then less the base.
+        let mut n = ((per_matrix as f64).sqrt() as usize).max(1) + 1;
+        while n > 1 && n.saturating_mul(n - 1) > per_matrix {
+            n -= 1;
+        }
+        n.saturating_sub(1)
+    }
+}
+
+/// The matrices `plan::compile` computes for `mission` (`plan::tours`: one per forecast
+/// segment of an inspection mission).
+pub fn size(mission: &Mission, wind: &WindField) -> Size {
+    let nodes = mission_nodes(mission).len();
+    let matrices = match &mission.task {
+        crate::ir::Task::Inspect(_) => 1 + wind.switching_times().count(),
+        crate::ir::Task::Waypoints(_) => 1,
+        crate::ir::Task::Track(_) => 0,
+    };
+    let legs = matrices
+        .saturating_mul(nodes)
+        .saturating_mul(nodes.saturating_sub(1));
+    Size {
+        nodes,
+        matrices,
+        legs,
+    }
+}
+
 /// The matrix and, for the pairs the fast generator could not connect, why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TravelTimes {
@@ -316,6 +373,26 @@ pub fn mission_nodes(mission: &Mission) -> Vec<&Node> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn max_points_is_the_largest_count_within_the_limit() {
+        for matrices in 1..=4 {
+            for max_legs in [0, 1, 2, 11, 12, 13, 1_000, 250_000, 250_001] {
+                let size = Size {
+                    nodes: 10,
+                    matrices,
+                    legs: 0,
+                };
+                let points = size.max_points(max_legs);
+                let legs = |p: usize| matrices * (p + 1) * p;
+                assert!(legs(points) <= max_legs, "{matrices} {max_legs}: {points}");
+                assert!(
+                    legs(points + 1) > max_legs,
+                    "{matrices} {max_legs}: {points}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn the_pier_matrix_is_asymmetric_and_each_entry_is_its_single_leg() {

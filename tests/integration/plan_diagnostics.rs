@@ -381,3 +381,34 @@ fn sim_errors() {
     };
     insta::assert_snapshot!("sim__plot", render("", plot));
 }
+
+#[test]
+fn a_mission_of_thousands_of_points_is_refused_before_the_matrix() {
+    let source = missionc::corpus::large::viaduct(5_000);
+    let mission = missionc::check_source(&source).mission.expect("checks");
+    let e = missionc::plan::compile(&mission).expect_err("the matrices are too large");
+    let PlanError::MatrixTooLarge {
+        nodes,
+        matrices,
+        legs,
+        limit,
+        max_points,
+        ..
+    } = &e
+    else {
+        panic!("expected a matrix too large, got {e:?}");
+    };
+    // The base and 5,000 points, in the forecast and after its step at 600 s.
+    assert_eq!((*nodes, *matrices, *legs), (5_001, 2, 2 * 5_001 * 5_000));
+    assert_eq!(*limit, missionc::plan::matrix::MAX_LEGS);
+    // The help's count is the largest within the limit.
+    let size = |points| {
+        let m = missionc::check_source(&missionc::corpus::large::viaduct(points))
+            .mission
+            .expect("checks");
+        let wind = missionc::wind::WindField::new(&m.wind);
+        missionc::plan::matrix::size(&m, &wind).legs
+    };
+    assert!(size(*max_points) <= *limit && size(max_points + 1) > *limit);
+    insta::assert_snapshot!("plan__matrix_too_large", render(&source, e));
+}
