@@ -44,7 +44,7 @@ fn bench_format(c: &mut Criterion) {
     let tree = doc.tree.as_ref().expect("parses");
     let offset = formatted.rfind("0.5 m/s").expect("a speed");
     c.bench_function("lsp hover, 10k inspection points", |b| {
-        b.iter(|| missionc::lsp::hover::hover(&doc.text, tree, black_box(offset)))
+        b.iter(|| missionc::lsp::hover::hover(&doc.text, tree, black_box(offset), &doc.surveys))
     });
 }
 

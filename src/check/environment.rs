@@ -169,7 +169,7 @@ fn gust(r: &mut Reader<'_>, stmt: &Statement) -> Option<Gust> {
 }
 
 /// Rejects boxes without volume; `what` builds the diagnostic.
-fn check_box(min: Vector3<f64>, max: Vector3<f64>) -> Result<Aabb, String> {
+pub(super) fn check_box(min: Vector3<f64>, max: Vector3<f64>) -> Result<Aabb, String> {
     for (axis, name) in ["x", "y", "z"].iter().enumerate() {
         if min[axis] >= max[axis] {
             return Err(format!(

@@ -469,4 +469,41 @@ pub enum CheckError {
         #[help]
         help: String,
     },
+
+    #[error("survey of \"{name}\": there is no such obstacle")]
+    #[diagnostic(code(mission::unknown_obstacle))]
+    UnknownObstacle {
+        name: String,
+        #[label("not the name of an obstacle")]
+        span: Span,
+        #[help]
+        help: String,
+    },
+
+    #[error("survey \"{survey}\" makes no inspection point: {why}")]
+    #[diagnostic(code(mission::empty_survey))]
+    EmptySurvey {
+        survey: String,
+        why: String,
+        #[label("no point")]
+        span: Span,
+        #[help]
+        help: String,
+    },
+
+    #[error("{dropped} of the {total} points of survey \"{survey}\" are {relation}")]
+    #[diagnostic(code(mission::survey_points_dropped), severity(Warning))]
+    SurveyPointsDropped {
+        survey: String,
+        dropped: usize,
+        total: usize,
+        /// "closer than the clearance of 2 m to obstacle \"deck\"".
+        relation: String,
+        #[label("{dropped} points left out")]
+        span: Span,
+        #[label("obstacle")]
+        obstacle_span: Span,
+        #[help]
+        help: String,
+    },
 }

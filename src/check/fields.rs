@@ -65,6 +65,28 @@ pub fn clauses_before_block<'a>(
     keys: &[&str],
     positional_words: usize,
 ) -> Clauses<'a> {
+    split(r, stmt, keys, positional_words, &[])
+}
+
+/// As [`clauses`], where the keys of `word_valued` take a bare word as their value (`face
+/// bottom`): the word right after such a key is its value, not the next clause.
+pub fn clauses_with_words<'a>(
+    r: &mut Reader<'_>,
+    stmt: &'a Statement,
+    keys: &[&str],
+    word_valued: &[&str],
+) -> Clauses<'a> {
+    no_block(r, stmt);
+    split(r, stmt, keys, 0, word_valued)
+}
+
+fn split<'a>(
+    r: &mut Reader<'_>,
+    stmt: &'a Statement,
+    keys: &[&str],
+    positional_words: usize,
+    word_valued: &[&str],
+) -> Clauses<'a> {
     let item = stmt.head.as_str();
     let mut positional = Vec::new();
     let mut starts = Vec::new();
@@ -79,6 +101,11 @@ pub fn clauses_before_block<'a>(
         if starts.is_empty() && words_taken < positional_words && !keys.contains(&w.as_str()) {
             words_taken += 1;
             positional.push(atom);
+        } else if starts.last().is_some_and(|&s| {
+            s + 1 == i
+                && matches!(&stmt.atoms[s], Atom::Word(k) if word_valued.contains(&k.as_str()))
+        }) {
+            // The value of a word-valued key.
         } else {
             starts.push(i);
         }
@@ -209,6 +236,7 @@ pub fn block_fields<'a>(
                     | "gust"
                     | "venturi"
                     | "inspect"
+                    | "survey"
                     | "waypoint"
                     | "line"
                     | "turn"

@@ -17,6 +17,7 @@ mod limits;
 mod places;
 mod rules;
 pub mod schema;
+pub mod survey;
 mod values;
 mod vehicle;
 
@@ -35,6 +36,8 @@ pub type Sink = Vec<CheckError>;
 pub struct Checked {
     pub mission: Option<Mission>,
     pub diagnostics: Vec<CheckError>,
+    /// How many points each survey that could be generated made (for the language server).
+    pub surveys: Vec<survey::SurveyCount>,
 }
 
 /// Checks a parsed file. `source` is the text it was parsed from (diagnostics quote it).
@@ -44,7 +47,10 @@ pub fn check(source: &str, file: &ast::File) -> Checked {
         source,
     };
     let parts = items::lower_file(&mut reader, file);
-    let mission = parts.and_then(|parts| rules::finish(&mut reader, parts));
+    let (mission, surveys) = match parts {
+        Some(parts) => rules::finish(&mut reader, parts),
+        None => (None, Vec::new()),
+    };
     let mut diagnostics = reader.sink;
     diagnostics.sort_by_key(|d| {
         d.labels()
@@ -57,6 +63,7 @@ pub fn check(source: &str, file: &ast::File) -> Checked {
     Checked {
         mission: if has_error { None } else { mission },
         diagnostics,
+        surveys,
     }
 }
 

@@ -4,6 +4,7 @@
 
 use super::error::CheckError;
 use super::items::{LimitSpans, Parts};
+use super::survey::{self, SurveyCount};
 use super::values::{fmt_num, Reader};
 use crate::ir::{
     Control, Limits, Mission, Node, SegmentKind, Task, Track, Vehicle, VehicleKind, Wind,
@@ -16,11 +17,47 @@ use std::f64::consts::FRAC_PI_2;
 /// Standard gravity, m/s^2.
 const G0: f64 = 9.80665;
 
-pub fn finish(r: &mut Reader<'_>, parts: Parts) -> Option<Mission> {
+/// The mission, when it could be assembled, and the count of every survey's points.
+pub fn finish(r: &mut Reader<'_>, parts: Parts) -> (Option<Mission>, Vec<SurveyCount>) {
     let head = Span::new(parts.span.start, parts.span.start + "mission".len());
     required(r, &parts, head);
     task_kind(r, &parts, head);
     unique_names(r, &parts);
+    let surveyed = {
+        let vehicle = match &parts.vehicle {
+            Some(Some(v)) => Some(&v.kind),
+            _ => None,
+        };
+        let limits = match &parts.limits {
+            Some(Some(l)) => Some(l),
+            _ => None,
+        };
+        let cx = survey::Context {
+            obstacles: &parts.obstacles,
+            limits,
+            limit_spans: &parts.limit_spans,
+            vehicle,
+            base_z_m: parts
+                .base
+                .iter()
+                .flatten()
+                .next()
+                .map(|b| b.config.position_m.z),
+        };
+        survey::expand(r, &parts.surveys, &cx)
+    };
+    surveyed_names(r, &parts, &surveyed.nodes);
+    let counts = surveyed.counts;
+    let mission = rules_and_assembly(r, parts, surveyed.nodes, head);
+    (mission, counts)
+}
+
+fn rules_and_assembly(
+    r: &mut Reader<'_>,
+    parts: Parts,
+    surveyed: Vec<Node>,
+    head: Span,
+) -> Option<Mission> {
     check_wind_order(r, &parts.wind);
     let vehicle = parts.vehicle.clone().flatten();
     let mut limits = parts.limits.flatten();
@@ -65,9 +102,9 @@ pub fn finish(r: &mut Reader<'_>, parts: Parts) -> Option<Mission> {
     }
     clear_of_obstacles(r, &parts);
     if let (Some(vehicle), Some(limits)) = (&vehicle, &limits) {
-        reachable(r, &parts, vehicle, limits);
+        reachable(r, &parts, &surveyed, vehicle, limits);
     }
-    assemble(parts, vehicle, limits)
+    assemble(parts, surveyed, vehicle, limits)
 }
 
 impl Parts {
@@ -121,7 +158,19 @@ fn task_kind(r: &mut Reader<'_>, parts: &Parts, head: Span) {
         r.sink.push(CheckError::MissingTask { span: head });
         return;
     };
-    if let Some(&(second_kind, span)) = parts.task_kinds.iter().find(|(k, _)| *k != first_kind) {
+    // Surveys make inspection points: one kind of task with `inspect`.
+    fn family(k: &str) -> &str {
+        if k == "survey" {
+            "inspect"
+        } else {
+            k
+        }
+    }
+    if let Some(&(second_kind, span)) = parts
+        .task_kinds
+        .iter()
+        .find(|(k, _)| family(k) != family(first_kind))
+    {
         r.sink.push(CheckError::MixedTask {
             first_kind: first_kind.to_string(),
             second_kind: second_kind.to_string(),
@@ -147,6 +196,7 @@ fn unique_names(r: &mut Reader<'_>, parts: &Parts) {
     );
     names.extend(parts.wind.gusts.iter().map(|g| (g.name.as_str(), g.span)));
     names.extend(parts.wind.venturi.iter().map(|v| (v.name.as_str(), v.span)));
+    names.extend(parts.surveys.iter().map(|s| (s.name.as_str(), s.span)));
     names.sort_by_key(|(_, s)| s.start);
     for (name, span) in names {
         if let Some(first) = seen.get(name) {
@@ -157,6 +207,42 @@ fn unique_names(r: &mut Reader<'_>, parts: &Parts) {
             });
         } else {
             seen.insert(name, span);
+        }
+    }
+}
+
+/// The generated points' names (`"survey/k"`) against every other name and each other: one
+/// `duplicate_name` per survey, at its first clash.
+fn surveyed_names(r: &mut Reader<'_>, parts: &Parts, surveyed: &[Node]) {
+    let mut seen: HashMap<&str, Span> = parts
+        .nodes()
+        .map(|(_, n)| (n.name.as_str(), n.span))
+        .chain(
+            parts
+                .obstacles
+                .items
+                .iter()
+                .map(|o| (o.name.as_str(), o.span)),
+        )
+        .chain(parts.wind.gusts.iter().map(|g| (g.name.as_str(), g.span)))
+        .chain(parts.wind.venturi.iter().map(|v| (v.name.as_str(), v.span)))
+        .chain(parts.surveys.iter().map(|s| (s.name.as_str(), s.span)))
+        .collect();
+    let mut reported: Vec<Span> = Vec::new();
+    for node in surveyed {
+        match seen.get(node.name.as_str()) {
+            Some(first) if !reported.contains(&node.span) => {
+                r.sink.push(CheckError::DuplicateName {
+                    name: node.name.clone(),
+                    span: node.span,
+                    first: *first,
+                });
+                reported.push(node.span);
+            }
+            Some(_) => {}
+            None => {
+                seen.insert(node.name.as_str(), node.span);
+            }
         }
     }
 }
@@ -491,7 +577,13 @@ fn clear_of_obstacles(r: &mut Reader<'_>, parts: &Parts) {
 /// less the reserve. Outbound and back each take at least
 /// max(d / (V_max + W_max), |dz| / (V_max sin(gamma_max) + W_max)), where W_max is the
 /// strongest forecast wind times the largest Venturi factor (wind can only help up to that).
-fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limits) {
+fn reachable(
+    r: &mut Reader<'_>,
+    parts: &Parts,
+    surveyed: &[Node],
+    vehicle: &Vehicle,
+    limits: &Limits,
+) {
     let Some(endurance) = vehicle.endurance_s else {
         return;
     };
@@ -525,14 +617,34 @@ fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limi
         Some(v) => limits.speed_mps.max * v.path_angle_rad.max_abs().sin() + wmax,
         None => f64::INFINITY,
     };
-    for p in &parts.inspect {
+    let bound = |p: &Node| {
         let delta = p.config.position_m - base.config.position_m;
         let one_way = (delta.norm() / ground).max(delta.z.abs() / climb);
-        let bound = 2.0 * one_way + p.dwell_s;
-        if bound > endurance {
+        2.0 * one_way + p.dwell_s
+    };
+    // A survey's points are reported once, at the first one out of reach, with their count.
+    let mut reported: Vec<Span> = Vec::new();
+    let written = parts.inspect.iter().map(|p| (p, false));
+    for (p, of_survey) in written.chain(surveyed.iter().map(|p| (p, true))) {
+        if of_survey && reported.contains(&p.span) {
+            continue;
+        }
+        let point_bound = bound(p);
+        if point_bound > endurance {
+            let help = if of_survey {
+                reported.push(p.span);
+                let out = surveyed
+                    .iter()
+                    .filter(|q| q.span == p.span && bound(q) > endurance)
+                    .count();
+                format!("{out} points of this survey are out of reach: move the base closer, shorten the dwell, or use a vehicle with more endurance")
+            } else {
+                "move the base closer, shorten the dwell, or use a vehicle with more endurance"
+                    .to_string()
+            };
             r.sink.push(CheckError::UnreachablePoint {
                 point: p.name.clone(),
-                bound_s: fmt_num(bound),
+                bound_s: fmt_num(point_bound),
                 endurance_s: if vehicle.reserve_s > 0.0 {
                     format!(
                         "{} (less the reserve of {} s)",
@@ -544,20 +656,30 @@ fn reachable(r: &mut Reader<'_>, parts: &Parts, vehicle: &Vehicle, limits: &Limi
                 },
                 span: p.span,
                 endurance_span: parts.vehicle_spans.endurance.unwrap_or(vehicle.span),
-                help:
-                    "move the base closer, shorten the dwell, or use a vehicle with more endurance"
-                        .to_string(),
+                help,
             });
         }
     }
 }
 
-fn assemble(parts: Parts, vehicle: Option<Vehicle>, limits: Option<Limits>) -> Option<Mission> {
+fn assemble(
+    parts: Parts,
+    surveyed: Vec<Node>,
+    vehicle: Option<Vehicle>,
+    limits: Option<Limits>,
+) -> Option<Mission> {
     let vehicle = vehicle?;
     let limits = limits?;
     let base = parts.base.flatten()?;
     let task = match parts.task_kinds.first()?.0 {
-        "inspect" => Task::Inspect(parts.inspect),
+        "inspect" | "survey" => {
+            // In the order written: a survey's points where the survey is (a stable sort
+            // keeps each survey's own order).
+            let mut points = parts.inspect;
+            points.extend(surveyed);
+            points.sort_by_key(|p| p.span.start);
+            Task::Inspect(points)
+        }
         "waypoint" => Task::Waypoints(parts.waypoints),
         _ => Task::Track(parts.track.flatten()?),
     };

@@ -13,6 +13,7 @@ pub const MISSION_ITEMS: &[&str] = &[
     "inspect",
     "waypoint",
     "track",
+    "survey",
     "supervise",
     "planner",
     "control",
@@ -62,6 +63,14 @@ pub const CYLINDER_KEYS: &[&str] = &["center", "radius", "height"];
 pub const NODE_KEYS: &[&str] = &["at", "path_angle", "heading", "speed"];
 pub const INSPECT_KEYS: &[&str] = &["at", "path_angle", "heading", "speed", "dwell"];
 
+/// The clauses of `survey` (docs/language.md 4.7).
+pub const SURVEY_KEYS: &[&str] = &[
+    "of", "face", "standoff", "spacing", "fov", "overlap", "height", "in", "box", "speed", "dwell",
+];
+/// The faces of a box a `survey ... face` names: the box's top and bottom, and its side faces
+/// by the direction their outward normal points.
+pub const SURVEY_FACES: &[&str] = &["top", "bottom", "east", "west", "north", "south"];
+
 pub const TRACK_ITEMS: &[&str] = &["initial", "line", "turn"];
 pub const INITIAL_KEYS: &[&str] = &["at", "path_angle", "heading", "speed"];
 pub const SEGMENT_KEYS: &[&str] = &["path_angle", "heading", "speed", "for"];
@@ -107,6 +116,8 @@ pub fn all_words() -> Vec<&'static str> {
         CYLINDER_KEYS,
         NODE_KEYS,
         INSPECT_KEYS,
+        SURVEY_KEYS,
+        SURVEY_FACES,
         TRACK_ITEMS,
         INITIAL_KEYS,
         SEGMENT_KEYS,

@@ -3,6 +3,7 @@
 
 use super::locate::{locate, Target};
 use crate::check::docs;
+use crate::check::survey::SurveyCount;
 use crate::span::Span;
 use crate::syntax::ast::{Atom, File, Number, Quantity, RangeEnd, UnitExpr, Vector};
 use crate::units::{self, Dim};
@@ -14,16 +15,22 @@ pub struct Hover {
     pub span: Span,
 }
 
-/// The hover at byte `offset` of `text`, parsed as `file`.
-pub fn hover(text: &str, file: &File, offset: usize) -> Option<Hover> {
+/// The hover at byte `offset` of `text`, parsed as `file`; `surveys` are the counts the
+/// checker found for its surveys (a survey's head says how many points it makes).
+pub fn hover(text: &str, file: &File, offset: usize, surveys: &[SurveyCount]) -> Option<Hover> {
     let found = locate(file, offset)?;
     let stmt = found.statement();
     let head = stmt.head.as_str();
     match found.target {
         Target::Head => {
             let doc = docs::doc(found.parent_head(), head)?;
+            let mut markdown = format!("**`{head}`**: {doc}");
+            if head == "survey" {
+                markdown.push_str("\n\n");
+                markdown.push_str(&survey_count(stmt, surveys));
+            }
             Some(Hover {
-                markdown: format!("**`{head}`**: {doc}"),
+                markdown,
                 span: stmt.head.span,
             })
         }
@@ -59,6 +66,34 @@ pub fn hover(text: &str, file: &File, offset: usize) -> Option<Hover> {
                 span: atom.span(),
             })
         }
+    }
+}
+
+/// How many points a survey statement makes, as the checker counted them.
+fn survey_count(stmt: &crate::syntax::ast::Statement, surveys: &[SurveyCount]) -> String {
+    let name = match stmt.atoms.first() {
+        Some(Atom::Str(s)) => s.value.as_str(),
+        _ => "",
+    };
+    match surveys.iter().find(|c| c.span == stmt.span) {
+        Some(c) if c.points > 0 => {
+            let mut line = match c.points {
+                1 => format!("Makes **1** inspection point, `{name}/1`."),
+                n => format!("Makes **{n}** inspection points, `{name}/1` .. `{name}/{n}`."),
+            };
+            if c.dropped > 0 {
+                line.push_str(&format!(
+                    " {} more are left out, too close to other obstacles.",
+                    c.dropped
+                ));
+            }
+            line
+        }
+        Some(c) => format!(
+            "Makes no inspection point: all its {} are too close to other obstacles.",
+            c.dropped
+        ),
+        None => "Makes no inspection point until the problems on this line are fixed.".to_string(),
     }
 }
 
@@ -142,7 +177,7 @@ mod tests {
     fn at(needle: &str) -> Hover {
         let offset = SRC.find(needle).expect("in the text") + 1;
         let file = crate::syntax::parse(SRC).expect("parses");
-        hover(SRC, &file, offset).unwrap_or_else(|| panic!("no hover on {needle}"))
+        hover(SRC, &file, offset, &[]).unwrap_or_else(|| panic!("no hover on {needle}"))
     }
 
     #[test]
@@ -186,6 +221,33 @@ mod tests {
         assert!(at("limits").markdown.contains("State and control limits"));
         assert!(at("heading").markdown.contains("normalised"));
         let file = crate::syntax::parse(SRC).expect("parses");
-        assert!(hover(SRC, &file, SRC.len()).is_none());
+        assert!(hover(SRC, &file, SRC.len(), &[]).is_none());
+    }
+
+    #[test]
+    fn a_survey_says_how_many_points_it_makes() {
+        let src = include_str!("../../missions/bridge-survey.mission");
+        let file = crate::syntax::parse(src).expect("parses");
+        let checked = crate::check::check(src, &file);
+        let offset = src.find("survey \"P1 rings\"").expect("the survey") + 1;
+        let h = hover(src, &file, offset, &checked.surveys).expect("a hover");
+        let Some(crate::ir::Task::Inspect(points)) = checked.mission.map(|m| m.task) else {
+            panic!("an inspection mission")
+        };
+        let n = points
+            .iter()
+            .filter(|p| p.name.starts_with("P1 rings/"))
+            .count();
+        assert!(n > 0);
+        assert!(
+            h.markdown.contains(&format!(
+                "Makes **{n}** inspection points, `P1 rings/1` .. `P1 rings/{n}`"
+            )),
+            "{}",
+            h.markdown
+        );
+        // Without the checker's counts (a survey with errors), it says so.
+        let h = hover(src, &file, offset, &[]).expect("a hover");
+        assert!(h.markdown.contains("until the problems"), "{}", h.markdown);
     }
 }

@@ -47,12 +47,14 @@ impl Session {
                 let at = &p.text_document_position_params;
                 to_value(
                     self.with_offset(&at.text_document.uri, at.position, |doc, offset| {
-                        hover::hover(&doc.text, doc.tree.as_ref()?, offset).map(|h| Hover {
-                            contents: HoverContents::Markup(MarkupContent {
-                                kind: MarkupKind::Markdown,
-                                value: h.markdown,
-                            }),
-                            range: Some(doc.index.range(&doc.text, h.span)),
+                        hover::hover(&doc.text, doc.tree.as_ref()?, offset, &doc.surveys).map(|h| {
+                            Hover {
+                                contents: HoverContents::Markup(MarkupContent {
+                                    kind: MarkupKind::Markdown,
+                                    value: h.markdown,
+                                }),
+                                range: Some(doc.index.range(&doc.text, h.span)),
+                            }
                         })
                     }),
                 )

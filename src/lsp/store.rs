@@ -16,18 +16,20 @@ pub struct Document {
     pub tree: Option<File>,
     /// Every problem, as `missionc::check_source` reports them.
     pub problems: Vec<Problem>,
+    /// How many points each survey makes (the checker's counts).
+    pub surveys: Vec<crate::check::survey::SurveyCount>,
 }
 
 impl Document {
     pub fn new(text: String, version: i32) -> Document {
         let index = LineIndex::new(&text);
-        let (tree, problems) = match crate::syntax::parse(&text) {
+        let (tree, problems, surveys) = match crate::syntax::parse(&text) {
             Ok(tree) => {
                 let checked = crate::check::check(&text, &tree);
                 let problems = checked.diagnostics.into_iter().map(Problem::Check);
-                (Some(tree), problems.collect())
+                (Some(tree), problems.collect(), checked.surveys)
             }
-            Err(e) => (None, vec![Problem::Syntax(e)]),
+            Err(e) => (None, vec![Problem::Syntax(e)], Vec::new()),
         };
         Document {
             text,
@@ -35,6 +37,7 @@ impl Document {
             index,
             tree,
             problems,
+            surveys,
         }
     }
 }

@@ -285,7 +285,7 @@ fn layout_mutations_of_the_examples_format_to_a_fixed_point_of_the_same_tree() {
                 let offset = rng.below(text.len() + 1);
                 let _ = missionc::lsp::completion::complete(&text, offset);
                 if let Ok(tree) = &parse {
-                    let _ = missionc::lsp::hover::hover(&text, tree, offset);
+                    let _ = missionc::lsp::hover::hover(&text, tree, offset, &[]);
                     let _ = missionc::lsp::definition::definition(tree, offset);
                 }
             }

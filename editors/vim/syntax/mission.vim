@@ -18,18 +18,18 @@ syn iskeyword a-z,A-Z,48-57,_
 
 " Items: `mission` and the items of the mission, wind, obstacles and track blocks.
 syn keyword missionItem base box clearance control cylinder gust initial inspect limits line
-      \ mission obstacles origin planner steady supervise track turn vehicle venturi waypoint
-      \ wind
+      \ mission obstacles origin planner steady supervise survey track turn vehicle venturi
+      \ waypoint wind
 " Fields of block items and keys of clauses.
 syn keyword missionField M Q R_scale accel added_mass_coefficients alt arm arrival_tolerance
       \ at attack attack_rate bank bank_rate center climb_rate drag_coefficient dwell endurance
-      \ factor for from heading height in inertia intervals lat law lift_coefficient lon mass
-      \ operating_point path_angle period point_tolerance position_tolerance radius reserve
-      \ routing_time seed speed
+      \ face factor for fov from heading height in inertia intervals lat law lift_coefficient lon
+      \ mass of operating_point overlap path_angle period point_tolerance position_tolerance
+      \ radius reserve routing_time seed spacing speed standoff
       \ thrust thrust_rate trajectory turn_rate turnaround volume
 syn keyword missionVehicle airship point_mass quadrotor
 syn keyword missionController rclf
-syn keyword missionChoice fast optimal product thesis
+syn keyword missionChoice bottom east fast north optimal product south thesis top west
 syn keyword missionFunction diag
 
 " Numbers: `3`, `-0.35`, `.5`, `+10`, `1e4`, `2.5E-3`; not inside a word.

@@ -81,6 +81,8 @@ function missions() {
       expand("obstacles", [expand("box"), expand("cylinder")]),
       expand("base"),
       expand("inspect"),
+      expand("survey"),
+      expand("survey face"),
       expand("supervise"),
       expand("planner"),
       expand("control", [expand("operating_point")]),

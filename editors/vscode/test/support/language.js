@@ -54,7 +54,7 @@ const CLASSES = [
   ["item", ["TOP", "MISSION_ITEMS", "WIND_ITEMS", "OBSTACLE_ITEMS", "TRACK_ITEMS"]],
   ["vehicle", ["VEHICLE_KINDS"]],
   ["controller", ["CONTROL_KINDS"]],
-  ["choice", ["TRAJECTORY_METHODS", "CONTROL_LAWS"]],
+  ["choice", ["TRAJECTORY_METHODS", "CONTROL_LAWS", "SURVEY_FACES"]],
   ["function", ["CALLS"]],
   ["field", null],
 ];
