@@ -441,3 +441,215 @@ fn within_limits(
     }
     ok
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::ir::{Mission, Task};
+    use std::f64::consts::{FRAC_PI_2, TAU};
+
+    const BRIDGE: &str = include_str!("../../../missions/bridge-survey.mission");
+
+    /// The bridge survey with its three surveys replaced by `surveys`.
+    fn with(surveys: &str) -> String {
+        let start = BRIDGE
+            .find("  survey \"P1 rings\"")
+            .expect("the first survey");
+        let end = BRIDGE.find("\n\n  planner").expect("the planner");
+        format!("{}{surveys}{}", &BRIDGE[..start], &BRIDGE[end..])
+    }
+
+    fn points(src: &str) -> Vec<crate::ir::Node> {
+        let outcome = crate::check_source(src);
+        match outcome.mission {
+            Some(Mission {
+                task: Task::Inspect(p),
+                ..
+            }) => p,
+            _ => panic!(
+                "expected an inspection mission, got {:#?}",
+                outcome.problems
+            ),
+        }
+    }
+
+    fn codes(src: &str) -> Vec<String> {
+        crate::check_source(src)
+            .problems
+            .iter()
+            .map(|p| p.code_string())
+            .collect()
+    }
+
+    fn angle_gap(a: f64, b: f64) -> f64 {
+        let d = (a - b).rem_euclid(TAU);
+        d.min(TAU - d)
+    }
+
+    #[test]
+    fn the_example_makes_its_closed_form_counts_in_source_order() {
+        let p = points(BRIDGE);
+        // 4 x 4 per pier (module doc of the mission), 12 x 3 under the soffit.
+        assert_eq!(p.len(), 16 + 16 + 36);
+        assert_eq!(p[0].name, "P1 rings/1");
+        assert_eq!(p[16].name, "P2 rings/1");
+        assert_eq!(p[32].name, "span 1 soffit/1");
+        assert_eq!(p[67].name, "span 1 soffit/36");
+        for n in &p {
+            assert!((n.dwell_s - 10.0).abs() < 1e-12);
+            // The default speed is the limit's minimum.
+            assert!((n.config.speed_mps - 0.2).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_quadrotor_looks_at_the_axis_and_a_point_mass_flies_round_it() {
+        let p = points(BRIDGE);
+        for n in p.iter().filter(|n| n.name.starts_with("P2 rings/")) {
+            let to_axis = nalgebra::Vector2::new(120.0, 0.0) - n.config.position_m.xy();
+            assert!((to_axis.norm() - 6.5).abs() < 1e-9);
+            let bearing = to_axis.y.atan2(to_axis.x);
+            assert!(
+                angle_gap(n.config.heading_rad, bearing) < 1e-9,
+                "{}",
+                n.name
+            );
+        }
+        let point_mass = with(
+            "  survey \"P2 rings\" of \"pier P2\" height 0 m .. 16 m standoff 4 m spacing 4 m speed 1 m/s",
+        )
+        .replace(
+            "vehicle \"quad-x8\" quadrotor {\n    mass       2.4 kg\n    inertia    (0.03, 0.03, 0.05) kg*m^2\n    arm        0.3 m\n    thrust     0 N .. 50 N\n",
+            "vehicle \"quad-x8\" point_mass {\n",
+        );
+        for n in points(&point_mass) {
+            let outward = n.config.position_m.xy() - nalgebra::Vector2::new(120.0, 0.0);
+            // Flying counter-clockwise: the heading is the outward bearing plus 90 deg.
+            let tangent = outward.y.atan2(outward.x) + FRAC_PI_2;
+            assert!(
+                angle_gap(n.config.heading_rad, tangent) < 1e-9,
+                "{}",
+                n.name
+            );
+            assert!((n.config.speed_mps - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_camera_gives_the_spacing_and_side_faces_are_faced() {
+        // fov 90 deg, overlap 0.5, standoff 4 m: s = 2 * 4 * 1 * 0.5 = 4 m. The south face of
+        // the deck is 240 m x 3 m: 60 columns by 1 row, at y = -10 m, looking north.
+        let p = points(&with(
+            "  survey \"south\" of \"deck\" face south standoff 4 m fov 90 deg overlap 0.5",
+        ));
+        assert_eq!(p.len(), 60);
+        for n in &p {
+            assert!((n.config.position_m.y + 10.0).abs() < 1e-9);
+            assert!((n.config.position_m.z - 21.5).abs() < 1e-9);
+            assert!(angle_gap(n.config.heading_rad, FRAC_PI_2) < 1e-12);
+        }
+        assert!((p[1].config.position_m.x - p[0].config.position_m.x - 4.0).abs() < 1e-9);
+        // The west face of abutment A1 (x = 240 m) is looked at from the west, heading 0 deg
+        // (its top row, beside the deck, is left out with a warning).
+        let west = points(&with(
+            "  survey \"A1 face\" of \"abutment A1\" face west standoff 3 m spacing 4 m",
+        ));
+        assert!(west
+            .iter()
+            .all(|n| n.config.heading_rad.abs() < 1e-12
+                && (n.config.position_m.x - 237.0).abs() < 1e-9));
+    }
+
+    #[test]
+    fn rules_are_reported_once_per_survey() {
+        // Standoff below the clearance.
+        assert_eq!(
+            codes(&with(
+                "  survey \"s\" of \"pier P1\" standoff 1 m spacing 3 m"
+            )),
+            vec!["mission::out_of_domain"]
+        );
+        // Too fine a spacing: 2 pi 2.5 / 0.01 per ring times 2000 rings.
+        assert_eq!(
+            codes(&with(
+                "  survey \"s\" of \"pier P1\" standoff 4 m spacing 1 cm"
+            )),
+            vec!["mission::out_of_domain"]
+        );
+        // The speed of every point out of the limits: one diagnostic.
+        assert_eq!(
+            codes(&with(
+                "  survey \"s\" of \"pier P1\" standoff 4 m spacing 3 m speed 9 m/s"
+            )),
+            vec!["mission::outside_limits"]
+        );
+        // A misspelled obstacle, with a suggestion.
+        let outcome = crate::check_source(&with(
+            "  survey \"s\" of \"pier P4\" standoff 4 m spacing 3 m",
+        ));
+        assert_eq!(outcome.problems.len(), 1);
+        assert_eq!(
+            outcome.problems[0].code_string(),
+            "mission::unknown_obstacle"
+        );
+        // Both forms of spacing; a face on a cylinder; a box without a face.
+        assert_eq!(
+            codes(&with(
+                "  survey \"s\" of \"pier P1\" standoff 4 m spacing 3 m fov 60 deg overlap 0.2"
+            )),
+            vec![
+                "mission::unexpected_argument",
+                "mission::unexpected_argument"
+            ]
+        );
+        assert_eq!(
+            codes(&with(
+                "  survey \"s\" of \"pier P1\" face top standoff 4 m spacing 3 m"
+            )),
+            vec!["mission::field_not_for_kind"]
+        );
+        assert_eq!(
+            codes(&with("  survey \"s\" of \"deck\" standoff 4 m spacing 3 m")),
+            vec!["mission::missing_field"]
+        );
+        assert_eq!(
+            codes(&with(
+                "  survey \"s\" of \"deck\" face up standoff 4 m spacing 3 m"
+            )),
+            vec!["mission::unknown_choice"]
+        );
+        assert_eq!(
+            codes(&with(
+                "  survey \"s\" of \"pier P1\" standoff 4 m fov 180 deg overlap 1"
+            )),
+            vec!["mission::out_of_domain", "mission::out_of_domain"]
+        );
+    }
+
+    #[test]
+    fn generated_names_clash_once_and_surveys_mix_with_written_points() {
+        let clash = with(
+            "  survey \"s\" of \"pier P1\" standoff 4 m spacing 3 m\n  inspect \"s/2\" at (0, -20, 5) m heading 0 deg speed 1 m/s",
+        );
+        assert_eq!(codes(&clash), vec!["mission::duplicate_name"]);
+        let mixed = with(
+            "  inspect \"first\" at (0, -20, 5) m heading 0 deg speed 1 m/s\n  survey \"s\" of \"pier P1\" height 2 m .. 6 m standoff 4 m spacing 4 m",
+        );
+        let p = points(&mixed);
+        assert_eq!(p[0].name, "first");
+        assert_eq!(p.len(), 1 + 4);
+    }
+
+    #[test]
+    fn an_unreachable_survey_is_one_diagnostic_with_its_count() {
+        let short = with("  survey \"s\" of \"pier P3\" standoff 4 m spacing 3 m dwell 10 s")
+            .replace("endurance  12 min", "endurance  60 s")
+            .replace("reserve    60 s", "reserve    0 s");
+        let outcome = crate::check_source(&short);
+        let unreachable: Vec<_> = outcome
+            .problems
+            .iter()
+            .filter(|p| p.code_string() == "mission::unreachable_point")
+            .collect();
+        assert_eq!(unreachable.len(), 1, "{:#?}", outcome.problems);
+    }
+}
