@@ -28,6 +28,10 @@ pub struct TravelTimes {
     pub seconds: Vec<Vec<Option<f64>>>,
     /// `(i, j, reason)` for every `None`, in row-major order.
     pub blocked: Vec<(usize, usize, GeometricError)>,
+    /// `(i, j)` of every arc priced by the fastest chain of searched arcs rather than searched
+    /// (a large mission's non-neighbours, [`NEIGHBOUR_THRESHOLD`]), in row-major order: an
+    /// estimate, which `plan::tours` searches before a tour flies it.
+    pub estimated: Vec<(usize, usize)>,
 }
 
 /// `t[i][j]`: the fast generator's time (s) from `nodes[i]` to `nodes[j]`. The forecast wind
@@ -55,7 +59,10 @@ pub fn travel_times(
 /// 3. those that ran out, with the full budget, unless their row or column has no arc at all
 ///    (no probe opened it and nothing else in it succeeded): that one keeps its reasons. A
 ///    departure that leaves for neither the base nor its two nearest nodes with the full
-///    search, nor for any node within the small budget, is taken to have no way out.
+///    search, nor for any node within the small budget, is taken to have no way out;
+/// 4. above [`NEIGHBOUR_THRESHOLD`] nodes, passes 1-3 take only the arcs between neighbours
+///    and those of the base ([`neighbour_arcs`]), and the others are priced by the fastest
+///    chain of the arcs found ([`shortest_paths`]); an arc no chain joins is searched in full.
 ///
 /// This spares a refused mission the full search of every arc of its isolated points
 /// (`docs/planning.md`, "Obstacles", with the seeds on which the matrices were the single full
@@ -65,6 +72,30 @@ pub fn travel_times_at(
     nodes: &[&Node],
     wind: &WindField,
     starts: &[f64],
+) -> Vec<TravelTimes> {
+    let sparsity = Sparsity {
+        above: NEIGHBOUR_THRESHOLD,
+        nearest: NEIGHBOURS,
+    };
+    travel_times_sparse(mission, nodes, wind, starts, sparsity)
+}
+
+/// Which arcs a matrix searches: all of them up to `above` nodes (the base included), else
+/// those between each node and its `nearest` nearest (both ways) and those of the base
+/// ([`NEIGHBOUR_THRESHOLD`], [`NEIGHBOURS`]; the tests lower them).
+#[derive(Debug, Clone, Copy)]
+struct Sparsity {
+    above: usize,
+    nearest: usize,
+}
+
+/// [`travel_times_at`] with the arcs searched set by `sparsity`.
+fn travel_times_sparse(
+    mission: &Mission,
+    nodes: &[&Node],
+    wind: &WindField,
+    starts: &[f64],
+    sparsity: Sparsity,
 ) -> Vec<TravelTimes> {
     let n = nodes.len();
     // The fail-fast test of each node as a departure and as an arrival (the same for its whole
@@ -123,6 +154,13 @@ pub fn travel_times_at(
             }
         };
     let mut entries: Vec<Entry> = vec![None; total];
+    // A large mission searches only the arcs between neighbours (and those of the base); the
+    // others are priced after the passes ([`shortest_paths`]).
+    let searched = neighbour_arcs(nodes, sparsity);
+    let searched_entry = |k: usize| {
+        let (_, i, j) = index(k);
+        searched.as_ref().is_none_or(|s| s[i * n + j])
+    };
     let ok = |entries: &[Entry], k: usize| entries[k].as_ref().is_some_and(|e| e.0.is_ok());
     // 1: the probes of every row and column, in full.
     let probes: Vec<Vec<usize>> = (0..n).map(|i| probes_of(nodes, i)).collect();
@@ -156,7 +194,9 @@ pub fn travel_times_at(
         let (m, i, j) = index(k);
         open[m * n + i][0] && open[m * n + j][1]
     };
-    let rest: Vec<usize> = (0..total).filter(|&k| entries[k].is_none()).collect();
+    let rest: Vec<usize> = (0..total)
+        .filter(|&k| entries[k].is_none() && searched_entry(k))
+        .collect();
     let small_ones: Vec<usize> = rest.iter().copied().filter(|&k| !both_open(k)).collect();
     run(&mut entries, rest, &|k| {
         if both_open(k) {
@@ -181,7 +221,17 @@ pub fn travel_times_at(
         })
         .collect();
     run(&mut entries, again, &|_| full);
-    // Every entry is computed by now (pass 2 took all that pass 1 left).
+    // 4 (large missions): the arcs between non-neighbours, by the fastest chain of searched
+    // arcs; those no chain joins are searched, in full.
+    let mut estimated = vec![false; total];
+    if searched.is_some() {
+        let (chained, unjoined) = shortest_paths(&mut entries, starts.len(), n);
+        for k in chained {
+            estimated[k] = true;
+        }
+        run(&mut entries, unjoined, &|_| full);
+    }
+    // Every entry is computed by now (pass 2 took all that pass 1 left, pass 4 the rest).
     let entries: Vec<Result<f64, GeometricError>> = entries
         .into_iter()
         .map(|e| e.map_or(Err(GeometricError::NoConstruction), |(r, _)| r))
@@ -189,7 +239,12 @@ pub fn travel_times_at(
     let mut entries = entries.into_iter();
     starts
         .iter()
-        .map(|_| {
+        .enumerate()
+        .map(|(m, _)| {
+            let estimated = (0..n * n)
+                .filter(|&ij| estimated[m * n * n + ij])
+                .map(|ij| (ij / n, ij % n))
+                .collect();
             let mut blocked = Vec::new();
             let seconds = (0..n)
                 .map(|i| {
@@ -207,7 +262,11 @@ pub fn travel_times_at(
                         .collect()
                 })
                 .collect();
-            TravelTimes { seconds, blocked }
+            TravelTimes {
+                seconds,
+                blocked,
+                estimated,
+            }
         })
         .collect()
 }
@@ -220,6 +279,104 @@ pub fn travel_times_at(
 /// 1710064, 1710147; whole process, medians of three): 150, 80, 40 and 15 solves each did
 /// better than the one before, 15 by 2-8 % over 40.
 const FIRST_PASS_SOLVES: u32 = 15;
+
+/// Above this many nodes (the base included), the matrix searches only the arcs between each
+/// node and its [`NEIGHBOURS`] nearest (both ways) and those of the base: a survey makes
+/// hundreds of points, and the full matrix (n^2 searches among the obstacles) then costs
+/// minutes where the routing and the legs cost seconds (`docs/planning.md`, "Large
+/// missions"). Below it every arc is searched, as before.
+pub const NEIGHBOUR_THRESHOLD: usize = 120;
+
+/// The nearest nodes whose arcs a large mission searches.
+pub const NEIGHBOURS: usize = 16;
+
+/// `searched[i * n + j]`: whether the arc i -> j is searched (`None`: every arc is).
+fn neighbour_arcs(nodes: &[&Node], sparsity: Sparsity) -> Option<Vec<bool>> {
+    let n = nodes.len();
+    if n <= sparsity.above {
+        return None;
+    }
+    let mut searched = vec![false; n * n];
+    for i in 0..n {
+        searched[i] = true; // the base's row
+        searched[i * n] = true; // and column
+        let p = nodes[i].config.position_m;
+        let mut others: Vec<usize> = (1..n).filter(|&j| j != i).collect();
+        others.sort_by(|&a, &b| {
+            let d = |j: usize| (nodes[j].config.position_m - p).norm();
+            d(a).total_cmp(&d(b))
+        });
+        for &j in others.iter().take(sparsity.nearest) {
+            searched[i * n + j] = true;
+            searched[j * n + i] = true;
+        }
+    }
+    Some(searched)
+}
+
+/// Prices every arc that was not searched by the fastest chain of searched arcs joining its
+/// ends (Dijkstra from each node over the arcs found), in each of the `matrices`. A direct leg
+/// is mostly faster than a chain of legs that stops on the way (a median of 2.3 times on the
+/// 300-point survey of `examples/survey_scale.rs`), but not always: a short arc that the
+/// fast generator takes round a pier can be slower than the chain through a point beside it
+/// (1 % of the arcs there, by up to 39 s). The router is drawn to such arcs, so `plan::tours`
+/// searches every estimated arc its tours use and routes again before any leg is planned.
+/// Returns the arcs so priced and those no chain joins, to be searched.
+fn shortest_paths(
+    entries: &mut [Option<(Result<f64, GeometricError>, bool)>],
+    matrices: usize,
+    n: usize,
+) -> (Vec<usize>, Vec<usize>) {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let (mut chained, mut unjoined) = (Vec::new(), Vec::new());
+    for m in 0..matrices {
+        let at = |i: usize, j: usize| m * n * n + i * n + j;
+        let arcs: Vec<Vec<(usize, f64)>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .filter(|&j| j != i)
+                    .filter_map(|j| match &entries[at(i, j)] {
+                        Some((Ok(t), _)) => Some((j, *t)),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect();
+        for i in 0..n {
+            // Times are non-negative: ordered by their bits.
+            let mut best = vec![f64::INFINITY; n];
+            let mut heap = BinaryHeap::new();
+            best[i] = 0.0;
+            heap.push(Reverse((0.0f64.to_bits(), i)));
+            while let Some(Reverse((bits, u))) = heap.pop() {
+                let d = f64::from_bits(bits);
+                if d > best[u] {
+                    continue;
+                }
+                for &(v, t) in &arcs[u] {
+                    let dv = d + t;
+                    if dv < best[v] {
+                        best[v] = dv;
+                        heap.push(Reverse((dv.to_bits(), v)));
+                    }
+                }
+            }
+            for (j, &d) in best.iter().enumerate() {
+                let k = at(i, j);
+                if entries[k].is_none() {
+                    if d.is_finite() {
+                        entries[k] = Some((Ok(d), false));
+                        chained.push(k);
+                    } else {
+                        unjoined.push(k);
+                    }
+                }
+            }
+        }
+    }
+    (chained, unjoined)
+}
 
 /// The nodes node `i`'s row and column are probed with, in full, before the rest: the base (in
 /// open air, as a rule) and the two nearest other nodes.
@@ -316,6 +473,116 @@ pub fn mission_nodes(mission: &Mission) -> Vec<&Node> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Twelve stops in two rows of six, 12 m apart, beside a wall, in a steady wind.
+    const ROWS: &str = "mission \"rows\" {
+  vehicle \"quad\" quadrotor {
+    mass 2.4 kg; inertia (0.03, 0.03, 0.05) kg*m^2; arm 0.3 m; thrust 0 N .. 50 N
+    endurance 20 min; reserve 120 s; turnaround 4 min
+  }
+  limits {
+    speed 0.2 m/s .. 5.5 m/s; path_angle -30 deg .. 30 deg; climb_rate -15 deg/s .. 15 deg/s
+    turn_rate -25 deg/s .. 25 deg/s; accel -1.5 m/s^2 .. 1.5 m/s^2
+  }
+  wind { steady (1.2, 1.6, 0) m/s from 0 s }
+  obstacles { clearance 2 m; box \"wall\" (-5, 4, 0) m .. (70, 6, 15) m }
+  base \"home\" at (-20, -20, 0) m heading 90 deg speed 0.2 m/s
+  inspect \"a0\" at (0, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a1\" at (12, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a2\" at (24, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a3\" at (36, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a4\" at (48, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a5\" at (60, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"b0\" at (0, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b1\" at (12, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b2\" at (24, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b3\" at (36, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b4\" at (48, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b5\" at (60, -12, 9) m heading 0 deg speed 0.5 m/s
+}
+";
+
+    #[test]
+    fn a_neighbour_matrix_searches_the_near_arcs_and_prices_the_others_by_their_chains() {
+        let outcome = crate::check_source(ROWS);
+        assert!(!outcome.has_errors(), "{:?}", outcome.problems);
+        let m = outcome.mission.expect("the mission checks");
+        let nodes = mission_nodes(&m);
+        let n = nodes.len();
+        assert_eq!(n, 13);
+        let wind = WindField::new(&m.wind);
+        let every = Sparsity {
+            above: usize::MAX,
+            nearest: 0,
+        };
+        // Two nearest: the probes' arcs (the base and the two nearest) are the searched ones.
+        let near = Sparsity {
+            above: 0,
+            nearest: 2,
+        };
+        assert!(neighbour_arcs(&nodes, every).is_none());
+        let searched = neighbour_arcs(&nodes, near).expect("above the threshold");
+        let full = travel_times_sparse(&m, &nodes, &wind, &[0.0], every).swap_remove(0);
+        let sparse = travel_times_sparse(&m, &nodes, &wind, &[0.0], near).swap_remove(0);
+        assert!(full.blocked.is_empty(), "{:?}", full.blocked);
+        assert!(sparse.blocked.is_empty(), "{:?}", sparse.blocked);
+        let t = |times: &TravelTimes, i: usize, j: usize| {
+            let x = times.seconds[i][j].expect("every arc has a time");
+            assert!(x.is_finite() && x >= 0.0, "t[{i}][{j}] = {x}");
+            x
+        };
+        // The fastest chains of the searched arcs (Floyd-Warshall, independent of the
+        // matrix's Dijkstra).
+        let mut chain = vec![vec![f64::INFINITY; n]; n];
+        for i in 0..n {
+            for j in 0..n {
+                if i == j {
+                    chain[i][j] = 0.0;
+                } else if searched[i * n + j] {
+                    chain[i][j] = t(&sparse, i, j);
+                }
+            }
+        }
+        for k in 0..n {
+            for i in 0..n {
+                for j in 0..n {
+                    chain[i][j] = chain[i][j].min(chain[i][k] + chain[k][j]);
+                }
+            }
+        }
+        let mut unsearched = 0;
+        for i in 0..n {
+            for j in (0..n).filter(|&j| j != i) {
+                let (direct, priced) = (t(&full, i, j), t(&sparse, i, j));
+                if searched[i * n + j] {
+                    // The same search as in the full matrix.
+                    assert_eq!(
+                        priced.to_bits(),
+                        direct.to_bits(),
+                        "searched arc {i} -> {j}: {priced} s, {direct} s in the full matrix"
+                    );
+                } else {
+                    unsearched += 1;
+                    assert!(
+                        (priced - chain[i][j]).abs() <= 1e-9 * chain[i][j],
+                        "{i} -> {j}: {priced} s, its fastest chain {} s",
+                        chain[i][j]
+                    );
+                    // A chain stops on the way: never faster than the direct leg here.
+                    assert!(
+                        priced >= direct,
+                        "{i} -> {j}: chain {priced} s, direct {direct} s"
+                    );
+                }
+            }
+        }
+        // Each point has at most 2 neighbours of its own, and the base's row and column are
+        // searched: most of the 12 * 11 arcs between points are priced by chains.
+        assert!(
+            unsearched >= 12 * 11 / 2,
+            "{unsearched} arcs priced by chains"
+        );
+    }
 
     #[test]
     fn the_pier_matrix_is_asymmetric_and_each_entry_is_its_single_leg() {

@@ -58,6 +58,11 @@ const SECOND_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 /// Routing rounds of the refinement loop.
 pub const MAX_ROUNDS: usize = 6;
 
+/// Routings at most whose tours' estimated arcs (`matrix::TravelTimes::estimated`) are
+/// searched and, when one is dearer than its estimate, routed again before the legs are
+/// planned; after the last, the tours go on to the refinement, which times every leg anyway.
+pub const MAX_SEARCHES: usize = 30;
+
 /// The routed tours and the matrix they were routed on.
 pub fn inspection_tours(
     mission: &Mission,
@@ -67,7 +72,7 @@ pub fn inspection_tours(
 ) -> Result<(Vec<Tour>, TravelTimes), PlanError> {
     let report = |stage, done, total| progress(Progress { stage, done, total });
     report(Stage::Matrix, 0, 1);
-    let (times, segments) = forecast_matrices(mission, wind);
+    let (mut times, mut segments) = forecast_matrices(mission, wind);
     report(Stage::Matrix, 1, 1);
     // Why each arc is forbidden: the matrices' reasons, then the legs that failed in their
     // own wind.
@@ -77,9 +82,49 @@ pub fn inspection_tours(
     let endurance = mission.vehicle.tour_budget_s().unwrap_or(f64::INFINITY);
     let mut round = 1;
     let mut cache = Legs::new();
+    // The arcs priced by a chain of others (a large mission's, `plan::matrix`) not searched yet.
+    let mut estimated: std::collections::BTreeSet<(usize, usize)> =
+        times.estimated.iter().copied().collect();
+    let mut searches = 0;
     loop {
         report(Stage::Routing, round - 1, MAX_ROUNDS);
         let routes = route_points(mission, nodes, &travel)?;
+        // The estimated arcs of the tours are searched before any leg is planned; when one is
+        // dearer than its estimate (or has no trajectory), the points are routed again.
+        let used: Vec<(usize, usize)> = routes
+            .iter()
+            .flat_map(|r| {
+                let path: Vec<usize> = std::iter::once(0)
+                    .chain(r.iter().copied())
+                    .chain(std::iter::once(0))
+                    .collect();
+                path.windows(2).map(|w| (w[0], w[1])).collect::<Vec<_>>()
+            })
+            .filter(|a| estimated.remove(a))
+            .collect();
+        if !used.is_empty() {
+            searches += 1;
+            let dearer = search_estimated(mission, wind, &used, &mut segments, &mut travel);
+            for &(i, j) in &used {
+                times.seconds[i][j] = travel[i][j];
+                if travel[i][j].is_none() {
+                    let reason = segments.iter().find_map(|s| {
+                        s.blocked
+                            .iter()
+                            .find(|(a, b, _)| (*a, *b) == (i, j))
+                            .map(|(_, _, e)| e.clone())
+                    });
+                    let reason = reason.unwrap_or(GeometricError::NoConstruction);
+                    times.blocked.push((i, j, reason.clone()));
+                    blocked.push((i, j, reason));
+                }
+            }
+            times.estimated.retain(|a| estimated.contains(a));
+            if dearer && searches < MAX_SEARCHES {
+                isolated_points(mission, wind, nodes, &travel, &blocked, &segments)?;
+                continue;
+            }
+        }
         let total: usize = routes.iter().map(|r| r.len() + 1).sum();
         let flown = fly_tours(
             mission,
@@ -174,7 +219,12 @@ pub fn inspection_tours(
 /// forbidden only when none has (module doc, 1).
 fn forecast_matrices(mission: &Mission, wind: &WindField) -> (TravelTimes, Vec<Segment>) {
     let starts: Vec<f64> = std::iter::once(0.0).chain(wind.switching_times()).collect();
-    let matrices = matrix::travel_times_at(mission, &matrix::mission_nodes(mission), wind, &starts);
+    let mut matrices =
+        matrix::travel_times_at(mission, &matrix::mission_nodes(mission), wind, &starts);
+    let matrices_estimated: Vec<Vec<(usize, usize)>> = matrices
+        .iter_mut()
+        .map(|t| std::mem::take(&mut t.estimated))
+        .collect();
     let segments: Vec<Segment> = starts
         .into_iter()
         .zip(matrices)
@@ -198,7 +248,64 @@ fn forecast_matrices(mission: &Mission, wind: &WindField) -> (TravelTimes, Vec<S
     }
     let mut blocked = segments[0].blocked.clone();
     blocked.retain(|(i, j, _)| seconds[*i][*j].is_none());
-    (TravelTimes { seconds, blocked }, segments)
+    let mut estimated: Vec<(usize, usize)> = matrices_estimated.into_iter().flatten().collect();
+    estimated.sort_unstable();
+    estimated.dedup();
+    (
+        TravelTimes {
+            seconds,
+            blocked,
+            estimated,
+        },
+        segments,
+    )
+}
+
+/// Searches the estimated arcs `arcs` in every forecast segment, into the segments and
+/// `travel` (priced as [`forecast_matrices`] does: the slowest segment with a trajectory);
+/// whether one is dearer than its estimate or has no trajectory.
+fn search_estimated(
+    mission: &Mission,
+    wind: &WindField,
+    arcs: &[(usize, usize)],
+    segments: &mut [Segment],
+    travel: &mut [Vec<Option<f64>>],
+) -> bool {
+    let ir = matrix::mission_nodes(mission);
+    let options = super::geometric::Options::default();
+    let starts: Vec<f64> = segments.iter().map(|s| s.from_s).collect();
+    let found: Vec<Vec<Result<f64, GeometricError>>> = arcs
+        .par_iter()
+        .map(|&(i, j)| {
+            let (from, to) = ((ir[i], i == 0), (ir[j], j == 0));
+            starts
+                .iter()
+                .map(|&at| matrix::entry(mission, wind, from, to, at, &options))
+                .collect()
+        })
+        .collect();
+    let mut dearer = false;
+    for (&(i, j), times) in arcs.iter().zip(found) {
+        let mut slowest: Option<f64> = None;
+        for (segment, t) in segments.iter_mut().zip(times) {
+            match t {
+                Ok(t) => {
+                    segment.seconds[i][j] = Some(t);
+                    slowest = Some(slowest.map_or(t, |s| s.max(t)));
+                }
+                Err(e) => {
+                    segment.seconds[i][j] = None;
+                    segment.blocked.push((i, j, e));
+                }
+            }
+        }
+        dearer |= match (travel[i][j], slowest) {
+            (Some(estimate), Some(t)) => t > estimate,
+            _ => true,
+        };
+        travel[i][j] = slowest;
+    }
+    dearer
 }
 
 /// The travel times of one forecast segment (from `from_s` to the next switch), and why its
