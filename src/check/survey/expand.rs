@@ -157,6 +157,9 @@ fn empty(r: &mut Reader<'_>, survey: &Survey, why: String, help: &str) {
     });
 }
 
+/// The points of a layout, given its two counts.
+type Generate = Box<dyn Fn((usize, usize)) -> Vec<super::Station>>;
+
 /// The generated points before the obstacle rules, or `None` with a diagnostic.
 fn layout(
     r: &mut Reader<'_>,
@@ -177,10 +180,7 @@ fn layout(
         return None;
     }
     let spacing = survey.spacing.metres(standoff);
-    let (counts, stations): (
-        (f64, f64),
-        Box<dyn Fn((usize, usize)) -> Vec<super::Station>>,
-    ) = match obstacle.shape {
+    let (counts, stations): ((f64, f64), Generate) = match obstacle.shape {
         Shape::Cylinder {
             center_m,
             radius_m,
@@ -282,7 +282,7 @@ fn layout(
         }
     };
     let total = counts.0 * counts.1;
-    if !(total <= MAX_POINTS as f64) {
+    if total.is_nan() || total > MAX_POINTS as f64 {
         let span = survey.spacing.span();
         r.sink.push(CheckError::OutOfDomain {
             field: match survey.spacing {
@@ -301,10 +301,11 @@ fn layout(
         return None;
     }
     let stations = stations((counts.0 as usize, counts.1 as usize));
-    if stations
-        .iter()
-        .any(|s| s.position_m.iter().any(|x| !(x.abs() <= MAX_COORDINATE_M)))
-    {
+    if stations.iter().any(|s| {
+        s.position_m
+            .iter()
+            .any(|x| !x.is_finite() || x.abs() > MAX_COORDINATE_M)
+    }) {
         r.sink.push(CheckError::OutOfDomain {
             field: "standoff".to_string(),
             requirement: "such that every point is within 10,000 km of the origin".to_string(),
@@ -564,21 +565,21 @@ mod tests {
         // Standoff below the clearance.
         assert_eq!(
             codes(&with(
-                "  survey \"s\" of \"pier P1\" standoff 1 m spacing 3 m"
+                "  survey \"s\" of \"pier P1\" height 0 m .. 16 m standoff 1 m spacing 3 m"
             )),
             vec!["mission::out_of_domain"]
         );
-        // Too fine a spacing: 2 pi 2.5 / 0.01 per ring times 2000 rings.
+        // Too fine a spacing: 2 pi 2.5 / 0.01 per ring times 1600 rings.
         assert_eq!(
             codes(&with(
-                "  survey \"s\" of \"pier P1\" standoff 4 m spacing 1 cm"
+                "  survey \"s\" of \"pier P1\" height 0 m .. 16 m standoff 4 m spacing 1 cm"
             )),
             vec!["mission::out_of_domain"]
         );
         // The speed of every point out of the limits: one diagnostic.
         assert_eq!(
             codes(&with(
-                "  survey \"s\" of \"pier P1\" standoff 4 m spacing 3 m speed 9 m/s"
+                "  survey \"s\" of \"pier P1\" height 0 m .. 16 m standoff 4 m spacing 3 m speed 9 m/s"
             )),
             vec!["mission::outside_limits"]
         );
@@ -594,7 +595,7 @@ mod tests {
         // Both forms of spacing; a face on a cylinder; a box without a face.
         assert_eq!(
             codes(&with(
-                "  survey \"s\" of \"pier P1\" standoff 4 m spacing 3 m fov 60 deg overlap 0.2"
+                "  survey \"s\" of \"pier P1\" height 0 m .. 16 m standoff 4 m spacing 3 m fov 60 deg overlap 0.2"
             )),
             vec![
                 "mission::unexpected_argument",
@@ -619,7 +620,7 @@ mod tests {
         );
         assert_eq!(
             codes(&with(
-                "  survey \"s\" of \"pier P1\" standoff 4 m fov 180 deg overlap 1"
+                "  survey \"s\" of \"pier P1\" height 0 m .. 16 m standoff 4 m fov 180 deg overlap 1"
             )),
             vec!["mission::out_of_domain", "mission::out_of_domain"]
         );
@@ -628,7 +629,7 @@ mod tests {
     #[test]
     fn generated_names_clash_once_and_surveys_mix_with_written_points() {
         let clash = with(
-            "  survey \"s\" of \"pier P1\" standoff 4 m spacing 3 m\n  inspect \"s/2\" at (0, -20, 5) m heading 0 deg speed 1 m/s",
+            "  survey \"s\" of \"pier P1\" height 0 m .. 16 m standoff 4 m spacing 3 m\n  inspect \"s/2\" at (0, -20, 5) m heading 0 deg speed 1 m/s",
         );
         assert_eq!(codes(&clash), vec!["mission::duplicate_name"]);
         let mixed = with(
