@@ -7,9 +7,10 @@
 //! rest (routing and legs) and of the whole plan.
 //!
 //! ```text
-//! cargo run --release --example survey_scale -- [fast|optimal] [RUNS] [POINTS...]
+//! cargo run --release --example survey_scale -- [optimal|fast] [RUNS] [POINTS...]
 //! ```
-//! (defaults: `fast`, 3 runs, 200 300 500 points).
+//! (defaults: `optimal`, the method of `missions/bridge-survey.mission`, 3 runs, 200 300 500
+//! points; `docs/planning.md`, "Large missions", says why `fast` legs do not plan these).
 
 use missionc::plan::compile::{compile_with_progress, Stage};
 use std::cell::Cell;
@@ -75,7 +76,7 @@ fn mission(target: usize, trajectory: &str) -> String {
             x0 + 50
         );
     }
-    text += &format!("  planner {{ trajectory {trajectory}; routing_time 10 s; seed 22 }}\n}}\n");
+    text += &format!("  planner {{ trajectory {trajectory}; seed 22 }}\n}}\n");
     text
 }
 
@@ -86,7 +87,7 @@ fn median(mut xs: Vec<f64>) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let trajectory = args.first().map_or("fast", String::as_str).to_string();
+    let trajectory = args.first().map_or("optimal", String::as_str).to_string();
     let runs: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(3);
     let targets: Vec<usize> = match args.get(2..) {
         Some(rest) if !rest.is_empty() => rest.iter().filter_map(|a| a.parse().ok()).collect(),
