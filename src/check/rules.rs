@@ -7,7 +7,7 @@ use super::items::{LimitSpans, Parts};
 use super::survey::{self, SurveyCount};
 use super::values::{fmt_num, Reader};
 use crate::ir::{
-    Control, Limits, Mission, Node, SegmentKind, Task, Track, Vehicle, VehicleKind, Wind,
+    Control, Interval, Limits, Mission, Node, SegmentKind, Task, Track, Vehicle, VehicleKind, Wind,
 };
 use crate::span::Span;
 use nalgebra::Vector3;
@@ -54,8 +54,8 @@ pub fn finish(r: &mut Reader<'_>, parts: Parts) -> (Option<Mission>, Vec<SurveyC
 
 fn rules_and_assembly(
     r: &mut Reader<'_>,
-    parts: Parts,
-    surveyed: Vec<Node>,
+    mut parts: Parts,
+    mut surveyed: Vec<Node>,
     head: Span,
 ) -> Option<Mission> {
     check_wind_order(r, &parts.wind);
@@ -100,6 +100,22 @@ fn rules_and_assembly(
             super::capability::quadrotor_limits(r, name, q, limits, &parts.limit_spans);
         }
     }
+    if let (
+        Some(Vehicle {
+            kind: VehicleKind::Airship(a),
+            name,
+            ..
+        }),
+        Some(limits),
+    ) = (&vehicle, &mut limits)
+    {
+        let operating = match &parts.control {
+            Some(Some(c)) => c.operating_points.first().map(|o| o.speed_mps),
+            _ => None,
+        };
+        super::capability::airship_limits(r, name, a, limits, &parts.limit_spans, operating);
+        within_speed_range(&mut parts, &mut surveyed, limits.speed_mps);
+    }
     clear_of_obstacles(r, &parts);
     if let (Some(vehicle), Some(limits)) = (&vehicle, &limits) {
         reachable(r, &parts, &surveyed, vehicle, limits);
@@ -120,6 +136,19 @@ impl Parts {
         let base = self.base.iter().flatten().map(|n| ("base", n));
         base.chain(self.inspect.iter().map(|n| ("inspection point", n)))
             .chain(self.waypoints.iter().map(|n| ("waypoint", n)))
+    }
+}
+
+/// The base's and the points' speeds brought into `speed` (after a capability cut, whose
+/// warning says so).
+fn within_speed_range(parts: &mut Parts, surveyed: &mut [Node], speed: Interval) {
+    let base = parts.base.iter_mut().flatten();
+    for node in base
+        .chain(parts.inspect.iter_mut())
+        .chain(parts.waypoints.iter_mut())
+        .chain(surveyed.iter_mut())
+    {
+        node.config.speed_mps = node.config.speed_mps.clamp(speed.min, speed.max);
     }
 }
 

@@ -8,6 +8,8 @@
 //!   collocation warm-started from the fast leg; `fast`: the geometric generator), planned with
 //!   the forecast wind of its start time; legs follow each other without pause.
 //! - Inspection missions: routed tours (`plan::tours`: matrix, routing, refinement).
+//! - Before any work: a mission whose travel-time matrices would exceed `matrix::MAX_LEGS` legs
+//!   is refused (`plan::matrix_too_large`, `docs/performance.md`).
 //!
 //! Controller: the kinematic RCLF law for point-mass and quadrotor vehicles (the quadrotor's
 //! autopilot is fed by it, `docs/control.md`), with the mission's operating points or points
@@ -15,6 +17,7 @@
 
 use super::collocation::{self, CollocationError};
 use super::geometric::{self, GeometricError};
+use super::loiter::Loiter;
 use super::matrix;
 use super::track::TrackReference;
 use super::{hover, suggest, LegProblem, Sample, Trajectory};
@@ -23,7 +26,7 @@ use crate::control::synthesis;
 use crate::ir::digest::MissionDigest;
 use crate::ir::{self, Configuration, Mission, Task, TrajectoryMethod, VehicleKind};
 use crate::wind::WindField;
-use miette::Diagnostic;
+use miette::{Diagnostic, SourceSpan};
 use nalgebra::{DMatrix, Vector3};
 use thiserror::Error;
 
@@ -129,6 +132,15 @@ pub struct PlanNode {
     pub role: NodeRole,
     pub config: Configuration,
     pub dwell_s: f64,
+    /// The loiter that flies the dwell of a vehicle that cannot hover (`plan::loiter`).
+    pub loiter: Option<Loiter>,
+}
+
+impl PlanNode {
+    /// The time the plan gives the node: its loiter's whole orbits, else its dwell.
+    pub fn on_point_s(&self) -> f64 {
+        self.loiter.map_or(self.dwell_s, |l| l.duration_s)
+    }
 }
 
 /// One flight: node indices in visiting order, and the legs between them.
@@ -258,6 +270,35 @@ pub enum PlanError {
         #[help]
         help: String,
     },
+    #[error(
+        "the travel-time matrix is too large: {} nodes (the base and {} points){} make {} legs to search, each a call of the fast generator (at about {} ms of CPU a leg among obstacles, {} of work), and the matrices, their routing and the plan grow as the square of the points: the planner's limits are {} legs and {} points",
+        thousands(*nodes),
+        thousands(nodes - 1),
+        if *matrices > 1 { format!(" in {matrices} forecast segments (a matrix each)") } else { String::new() },
+        thousands(*legs),
+        matrix::LEG_CPU_S * 1e3,
+        duration(*legs as f64 * matrix::LEG_CPU_S),
+        thousands(*limit),
+        thousands(matrix::MAX_POINTS)
+    )]
+    #[diagnostic(code(plan::matrix_too_large))]
+    MatrixTooLarge {
+        /// The base and the points.
+        nodes: usize,
+        /// Matrices (one per forecast segment of an inspection mission).
+        matrices: usize,
+        /// Legs searched over every matrix, at most (`plan::matrix::searched_legs`).
+        legs: usize,
+        /// `plan::matrix::MAX_LEGS`.
+        limit: usize,
+        /// The most points within the limit, with this forecast.
+        max_points: usize,
+        /// The first point beyond `max_points`.
+        #[label("point {} of {}: the limit is passed here", thousands(max_points + 1), thousands(nodes - 1))]
+        span: Option<SourceSpan>,
+        #[help]
+        help: String,
+    },
 }
 
 impl PlanError {
@@ -346,11 +387,13 @@ pub fn compile_with_progress(
     progress: &dyn Fn(Progress),
 ) -> Result<Plan, PlanError> {
     let wind = WindField::new(&mission.wind);
+    within_matrix_limit(mission, &wind, matrix::MAX_LEGS)?;
     let base = PlanNode {
         name: mission.base.name.clone(),
         role: NodeRole::Base,
         config: mission.base.config,
         dwell_s: mission.base.dwell_s,
+        loiter: None,
     };
     let mut nodes = vec![base];
     let mut matrix_seconds = None;
@@ -362,6 +405,7 @@ pub fn compile_with_progress(
         }
         Task::Inspect(points) => {
             nodes.extend(super::tours::inspection_nodes(points));
+            super::loiter::attach(mission, &mut nodes);
             let (tours, times) = super::tours::inspection_tours(mission, &nodes, &wind, progress)?;
             matrix_seconds = Some(times.seconds);
             (tours, None)
@@ -398,12 +442,80 @@ pub fn compile_with_progress(
     })
 }
 
+/// Refuses, before any work, a mission whose travel-time matrices exceed `max_legs` entries
+/// (`plan::matrix_too_large`), pointing at the first point beyond the limit.
+fn within_matrix_limit(
+    mission: &Mission,
+    wind: &WindField,
+    max_legs: usize,
+) -> Result<(), PlanError> {
+    let size = matrix::size(mission, wind);
+    if size.within(max_legs) {
+        return Ok(());
+    }
+    let max_points = size.max_points(max_legs);
+    let span = match &mission.task {
+        Task::Inspect(points) | Task::Waypoints(points) => points.get(max_points),
+        Task::Track(_) => None,
+    }
+    .map(|p| p.span.into());
+    let steady = matrix::Size {
+        matrices: 1,
+        ..size
+    };
+    let steps = if size.matrices > 1 && steady.max_points(max_legs) > max_points {
+        format!(
+            "; a steady forecast (one matrix) allows {}",
+            thousands(steady.max_points(max_legs))
+        )
+    } else {
+        String::new()
+    };
+    Err(PlanError::MatrixTooLarge {
+        nodes: size.nodes,
+        matrices: size.matrices,
+        legs: size.legs,
+        limit: max_legs,
+        max_points,
+        span,
+        help: format!(
+            "split the mission into missions of at most {} points each (by structure, span or area, each with its base), or inspect fewer points{steps}",
+            thousands(max_points)
+        ),
+    })
+}
+
+/// A CPU time in words: hours from two hours up, else minutes, else seconds.
+fn duration(seconds: f64) -> String {
+    if seconds >= 7_200.0 {
+        format!("some {:.0} hours", seconds / 3_600.0)
+    } else if seconds >= 120.0 {
+        format!("some {:.0} minutes", seconds / 60.0)
+    } else {
+        format!("some {seconds:.0} s")
+    }
+}
+
+/// `n` with a comma every three digits: `25,005,000`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (k, c) in digits.chars().enumerate() {
+        if k > 0 && (digits.len() - k) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 fn node(n: &ir::Node, role: NodeRole) -> PlanNode {
     PlanNode {
         name: n.name.clone(),
         role,
         config: n.config,
         dwell_s: n.dwell_s,
+        loiter: None,
     }
 }
 
@@ -522,8 +634,10 @@ pub(crate) fn fly_tour_with(
         let (from, to) = (w[0], w[1]);
         let planned = leg(from, to, clock_s)?;
         let start_s = clock_s + planned.departure_yaw_s;
-        clock_s =
-            start_s + planned.trajectory.duration_s() + planned.arrival_yaw_s + nodes[to].dwell_s;
+        clock_s = start_s
+            + planned.trajectory.duration_s()
+            + planned.arrival_yaw_s
+            + nodes[to].on_point_s();
         legs.push(Leg {
             from,
             to,
@@ -696,10 +810,7 @@ fn controller(mission: &Mission, samples: &[(f64, f64, f64)]) -> Result<Controll
         VehicleKind::Airship(ir) => {
             let fallback = samples.first().copied().unwrap_or((0.0, 0.0, 1.0));
             let law = synthesis::airship_law(mission, fallback)?;
-            let (gamma, chi, v) = c
-                .operating_points
-                .first()
-                .map_or(fallback, |o| (o.path_angle_rad, o.heading_rad, o.speed_mps));
+            let (gamma, chi, v) = synthesis::airship_operating_point(mission, fallback.1);
             Ok(ControllerPlan {
                 q: diag(&c.q_diag),
                 r: r_weights(c.r_scale, &synthesis::airship_u_max(ir)),
@@ -748,6 +859,72 @@ pub(crate) mod tests {
     use super::*;
     use crate::plan::trajectory::{verify, Tolerance};
 
+    #[test]
+    fn thousands_are_separated_by_commas() {
+        let cases = [
+            (0, "0"),
+            (999, "999"),
+            (1_000, "1,000"),
+            (50_010_000, "50,010,000"),
+        ];
+        for (n, text) in cases {
+            assert_eq!(thousands(n), text);
+        }
+    }
+
+    /// A waypoint mission of `n` waypoints 10 m apart on a line.
+    fn waypoints(n: usize) -> (String, Mission) {
+        let mut source = String::from(
+            "mission \"w\" {\n  vehicle \"v\" point_mass {\n  }\n  limits {\n    speed 1 m/s .. 5 m/s\n    turn_rate -30 deg/s .. 30 deg/s\n    accel -1 m/s^2 .. 1 m/s^2\n  }\n  base \"b\" at (0, 0, 0) m heading 0 deg speed 1 m/s\n",
+        );
+        for k in 0..n {
+            source.push_str(&format!(
+                "  waypoint \"w{k}\" at ({}, 0, 0) m heading 0 deg speed 1 m/s\n",
+                10 * (k + 1)
+            ));
+        }
+        source.push_str("}\n");
+        let mission = crate::check_source(&source).mission.expect("checks");
+        (source, mission)
+    }
+
+    #[test]
+    fn waypoints_beyond_the_limit_are_refused_at_the_first_one_past_it() {
+        let (source, mission) = waypoints(600);
+        let wind = WindField::new(&mission.wind);
+        // One matrix of 601 nodes, above the neighbour threshold: 601 * 32 + 2 * 600 = 20,432
+        // legs; within 20,000 legs, 587 points (19,990 legs; 588 make 20,024).
+        let Err(PlanError::MatrixTooLarge {
+            matrices,
+            legs,
+            max_points,
+            span,
+            ..
+        }) = within_matrix_limit(&mission, &wind, 20_000)
+        else {
+            panic!("refused");
+        };
+        assert_eq!((matrices, legs, max_points), (1, 20_432, 587));
+        let span = span.expect("a label");
+        assert!(source[span.offset()..].starts_with("waypoint \"w587\""));
+        assert!(within_matrix_limit(&mission, &wind, 20_432).is_ok());
+        assert!(within_matrix_limit(&mission, &wind, matrix::MAX_LEGS).is_ok());
+        // Past the points' limit, whatever the legs.
+        let (source, mission) = waypoints(matrix::MAX_POINTS + 1);
+        let Err(PlanError::MatrixTooLarge {
+            max_points, span, ..
+        }) = within_matrix_limit(&mission, &wind, usize::MAX)
+        else {
+            panic!("refused");
+        };
+        assert_eq!(max_points, matrix::MAX_POINTS);
+        let span = span.expect("a label");
+        assert!(source[span.offset()..].starts_with("waypoint \"w1000\""));
+        assert_eq!(duration(360_600.0 * matrix::LEG_CPU_S), "some 15 minutes");
+        assert_eq!(duration(50_010_000.0 * matrix::LEG_CPU_S), "some 35 hours");
+        assert_eq!(duration(30.0), "some 30 s");
+    }
+
     /// Checks a tour's legs: each starts when the previous arrived plus its dwell, and passes
     /// `verify` on its own leg problem. Returns the arrival time after the last dwell.
     pub(crate) fn check_tour_legs(
@@ -779,7 +956,7 @@ pub(crate) mod tests {
             clock = leg.start_s
                 + leg.trajectory.duration_s()
                 + leg.arrival_yaw_s
-                + plan.nodes[leg.to].dwell_s;
+                + plan.nodes[leg.to].on_point_s();
         }
         clock
     }

@@ -20,6 +20,88 @@ use crate::wind::WindField;
 use rayon::prelude::*;
 use std::sync::OnceLock;
 
+/// The most legs the planner searches over the travel-time matrices of a mission, every
+/// forecast segment's together: beyond, `plan::compile` refuses before any work
+/// (`plan::matrix_too_large`). Each searched leg is a call of the fast generator. On the
+/// generated viaduct (`corpus::large`, a quadrotor stopping at points among 20 piers and a
+/// deck) a plan costs 2.5-4 ms of CPU per leg (25 to 200 points), so the limit is about 10-15
+/// minutes of CPU (`docs/performance.md`, "Large missions"). Above [`NEIGHBOUR_THRESHOLD`]
+/// nodes only the neighbours' arcs are searched ([`searched_legs`]), and [`MAX_POINTS`] is
+/// the limit that binds.
+pub const MAX_LEGS: usize = 250_000;
+
+/// The most points (the base not counted) of a mission the planner takes, whatever the legs:
+/// the matrices' entries, the chains that price the arcs not searched, the router and the plan
+/// file grow as the square of the points. A 528-point survey plans in 106 s, 92 s of them
+/// routing and legs, growing as about the 2.5th power of the points from 324 to 528
+/// (`docs/planning.md`, "Large missions"): 1,000 points, some 8 minutes.
+pub const MAX_POINTS: usize = 1_000;
+
+/// The CPU time of one leg of a plan among obstacles, s: the least of the figures behind
+/// [`MAX_LEGS`], for the refusal's estimate of the work it spares.
+pub const LEG_CPU_S: f64 = 2.5e-3;
+
+/// The size of a mission's travel-time matrices, known before any is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Size {
+    /// Rows (and columns): the base and the points.
+    pub nodes: usize,
+    /// One matrix per forecast segment for an inspection mission; one for waypoints (the
+    /// plan's record); none for a track.
+    pub matrices: usize,
+    /// Legs searched, over every matrix, at most: `matrices * searched_legs(nodes)`.
+    pub legs: usize,
+}
+
+/// The legs one matrix of `nodes` nodes searches, at most: every entry off the diagonal up to
+/// [`NEIGHBOUR_THRESHOLD`] nodes, else the base's row and column and each node's arcs to and
+/// from its [`NEIGHBOURS`] nearest (an arc two nodes share as neighbours counted twice, and the
+/// rare arc no chain joins, searched after, not at all: `travel_times_at`).
+pub fn searched_legs(nodes: usize) -> usize {
+    let every = nodes.saturating_mul(nodes.saturating_sub(1));
+    if nodes <= NEIGHBOUR_THRESHOLD {
+        return every;
+    }
+    let near = nodes
+        .saturating_mul(2 * NEIGHBOURS)
+        .saturating_add(2 * (nodes - 1));
+    near.min(every)
+}
+
+impl Size {
+    /// Whether the planner takes a mission of this size: at most [`MAX_POINTS`] points and
+    /// `max_legs` legs searched.
+    pub fn within(&self, max_legs: usize) -> bool {
+        self.nodes.saturating_sub(1) <= MAX_POINTS && self.legs <= max_legs
+    }
+
+    /// The most points (nodes less the base) a mission of these matrices may have: at most
+    /// [`MAX_POINTS`], and its legs within `max_legs`.
+    pub fn max_points(&self, max_legs: usize) -> usize {
+        // Not monotonic at the neighbour threshold (fewer legs above it): count down.
+        (0..=MAX_POINTS)
+            .rev()
+            .find(|&p| self.matrices.max(1).saturating_mul(searched_legs(p + 1)) <= max_legs)
+            .unwrap_or(0)
+    }
+}
+
+/// The matrices `plan::compile` computes for `mission` (`plan::tours`: one per forecast
+/// segment of an inspection mission).
+pub fn size(mission: &Mission, wind: &WindField) -> Size {
+    let nodes = mission_nodes(mission).len();
+    let matrices = match &mission.task {
+        crate::ir::Task::Inspect(_) => 1 + wind.switching_times().count(),
+        crate::ir::Task::Waypoints(_) => 1,
+        crate::ir::Task::Track(_) => 0,
+    };
+    Size {
+        nodes,
+        matrices,
+        legs: matrices.saturating_mul(searched_legs(nodes)),
+    }
+}
+
 /// The matrix and, for the pairs the fast generator could not connect, why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TravelTimes {
@@ -582,6 +664,41 @@ mod tests {
             unsearched >= 12 * 11 / 2,
             "{unsearched} arcs priced by chains"
         );
+    }
+
+    #[test]
+    fn max_points_is_the_largest_count_within_the_limits() {
+        // Every entry up to the threshold, then the neighbours' and the base's (2 n 16 +
+        // 2 (n - 1)): exact counts, so exact comparisons.
+        assert_eq!(searched_legs(1), 0);
+        assert_eq!(searched_legs(NEIGHBOUR_THRESHOLD), 120 * 119);
+        assert_eq!(searched_legs(NEIGHBOUR_THRESHOLD + 1), 121 * 32 + 240);
+        assert_eq!(searched_legs(5_001), 5_001 * 32 + 10_000);
+        for matrices in 1..=4 {
+            for max_legs in [0, 1, 2, 11, 12, 13, 1_000, 20_000, 250_000, 250_001] {
+                let size = Size {
+                    nodes: 10,
+                    matrices,
+                    legs: 0,
+                };
+                let points = size.max_points(max_legs);
+                let legs = |p: usize| matrices * searched_legs(p + 1);
+                assert!(points <= MAX_POINTS);
+                assert!(legs(points) <= max_legs, "{matrices} {max_legs}: {points}");
+                // No count above it, up to the points' limit, is within the legs'.
+                assert!(
+                    (points + 1..=MAX_POINTS).all(|p| legs(p) > max_legs),
+                    "{matrices} {max_legs}: {points}"
+                );
+            }
+        }
+        // A steady forecast's limit is the points', not the legs'.
+        let steady = Size {
+            nodes: 10,
+            matrices: 1,
+            legs: 0,
+        };
+        assert_eq!(steady.max_points(MAX_LEGS), MAX_POINTS);
     }
 
     #[test]
