@@ -271,14 +271,15 @@ pub enum PlanError {
         help: String,
     },
     #[error(
-        "the travel-time matrix is too large: {} nodes (the base and {} points) make {} legs{}, each a call of the fast generator, more than the planner's limit of {} (at about {} ms of CPU a leg among obstacles, {} of work)",
+        "the travel-time matrix is too large: {} nodes (the base and {} points){} make {} legs to search, each a call of the fast generator (at about {} ms of CPU a leg among obstacles, {} of work), and the matrices, their routing and the plan grow as the square of the points: the planner's limits are {} legs and {} points",
         thousands(*nodes),
         thousands(nodes - 1),
-        thousands(*legs),
         if *matrices > 1 { format!(" in {matrices} forecast segments (a matrix each)") } else { String::new() },
-        thousands(*limit),
+        thousands(*legs),
         matrix::LEG_CPU_S * 1e3,
-        duration(*legs as f64 * matrix::LEG_CPU_S)
+        duration(*legs as f64 * matrix::LEG_CPU_S),
+        thousands(*limit),
+        thousands(matrix::MAX_POINTS)
     )]
     #[diagnostic(code(plan::matrix_too_large))]
     MatrixTooLarge {
@@ -286,7 +287,7 @@ pub enum PlanError {
         nodes: usize,
         /// Matrices (one per forecast segment of an inspection mission).
         matrices: usize,
-        /// Legs over every matrix.
+        /// Legs searched over every matrix, at most (`plan::matrix::searched_legs`).
         legs: usize,
         /// `plan::matrix::MAX_LEGS`.
         limit: usize,
@@ -449,7 +450,7 @@ fn within_matrix_limit(
     max_legs: usize,
 ) -> Result<(), PlanError> {
     let size = matrix::size(mission, wind);
-    if size.legs <= max_legs {
+    if size.within(max_legs) {
         return Ok(());
     }
     let max_points = size.max_points(max_legs);
@@ -462,7 +463,7 @@ fn within_matrix_limit(
         matrices: 1,
         ..size
     };
-    let steps = if size.matrices > 1 {
+    let steps = if size.matrices > 1 && steady.max_points(max_legs) > max_points {
         format!(
             "; a steady forecast (one matrix) allows {}",
             thousands(steady.max_points(max_legs))
@@ -478,7 +479,7 @@ fn within_matrix_limit(
         max_points,
         span,
         help: format!(
-            "the matrices grow as the square of the points: split the mission into missions of at most {} points each (by structure, span or area, each with its base), or inspect fewer points{steps}",
+            "split the mission into missions of at most {} points each (by structure, span or area, each with its base), or inspect fewer points{steps}",
             thousands(max_points)
         ),
     })
@@ -871,12 +872,12 @@ pub(crate) mod tests {
         }
     }
 
-    #[test]
-    fn waypoints_beyond_the_limit_are_refused_at_the_first_one_past_it() {
+    /// A waypoint mission of `n` waypoints 10 m apart on a line.
+    fn waypoints(n: usize) -> (String, Mission) {
         let mut source = String::from(
             "mission \"w\" {\n  vehicle \"v\" point_mass {\n  }\n  limits {\n    speed 1 m/s .. 5 m/s\n    turn_rate -30 deg/s .. 30 deg/s\n    accel -1 m/s^2 .. 1 m/s^2\n  }\n  base \"b\" at (0, 0, 0) m heading 0 deg speed 1 m/s\n",
         );
-        for k in 0..600 {
+        for k in 0..n {
             source.push_str(&format!(
                 "  waypoint \"w{k}\" at ({}, 0, 0) m heading 0 deg speed 1 m/s\n",
                 10 * (k + 1)
@@ -884,22 +885,41 @@ pub(crate) mod tests {
         }
         source.push_str("}\n");
         let mission = crate::check_source(&source).mission.expect("checks");
+        (source, mission)
+    }
+
+    #[test]
+    fn waypoints_beyond_the_limit_are_refused_at_the_first_one_past_it() {
+        let (source, mission) = waypoints(600);
         let wind = WindField::new(&mission.wind);
-        // One matrix of 601 nodes: 360,600 legs; 500 waypoints make 250,500, 499 make 249,500.
+        // One matrix of 601 nodes, above the neighbour threshold: 601 * 32 + 2 * 600 = 20,432
+        // legs; within 20,000 legs, 587 points (19,990 legs; 588 make 20,024).
         let Err(PlanError::MatrixTooLarge {
             matrices,
             legs,
             max_points,
             span,
             ..
-        }) = within_matrix_limit(&mission, &wind, matrix::MAX_LEGS)
+        }) = within_matrix_limit(&mission, &wind, 20_000)
         else {
             panic!("refused");
         };
-        assert_eq!((matrices, legs, max_points), (1, 360_600, 499));
+        assert_eq!((matrices, legs, max_points), (1, 20_432, 587));
         let span = span.expect("a label");
-        assert!(source[span.offset()..].starts_with("waypoint \"w499\""));
-        assert!(within_matrix_limit(&mission, &wind, 360_600).is_ok());
+        assert!(source[span.offset()..].starts_with("waypoint \"w587\""));
+        assert!(within_matrix_limit(&mission, &wind, 20_432).is_ok());
+        assert!(within_matrix_limit(&mission, &wind, matrix::MAX_LEGS).is_ok());
+        // Past the points' limit, whatever the legs.
+        let (source, mission) = waypoints(matrix::MAX_POINTS + 1);
+        let Err(PlanError::MatrixTooLarge {
+            max_points, span, ..
+        }) = within_matrix_limit(&mission, &wind, usize::MAX)
+        else {
+            panic!("refused");
+        };
+        assert_eq!(max_points, matrix::MAX_POINTS);
+        let span = span.expect("a label");
+        assert!(source[span.offset()..].starts_with("waypoint \"w1000\""));
         assert_eq!(duration(360_600.0 * matrix::LEG_CPU_S), "some 15 minutes");
         assert_eq!(duration(50_010_000.0 * matrix::LEG_CPU_S), "some 35 hours");
         assert_eq!(duration(30.0), "some 30 s");

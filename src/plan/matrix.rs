@@ -20,14 +20,22 @@ use crate::wind::WindField;
 use rayon::prelude::*;
 use std::sync::OnceLock;
 
-/// The most entries (legs) the planner computes over the travel-time matrices of a mission,
-/// every forecast segment's together: beyond, `plan::compile` refuses before any work
-/// (`plan::matrix_too_large`). The matrices grow as the square of the points, each entry a
-/// call of the fast generator. On the generated viaduct (`corpus::large`, a quadrotor stopping
-/// at points among 20 piers and a deck) a plan costs 2.5-4 ms of CPU per leg (25 to 200
-/// points), so the limit is about 10-15 minutes of CPU: 499 points in a steady forecast, 353
-/// with one step (`docs/performance.md`, "Large missions").
+/// The most legs the planner searches over the travel-time matrices of a mission, every
+/// forecast segment's together: beyond, `plan::compile` refuses before any work
+/// (`plan::matrix_too_large`). Each searched leg is a call of the fast generator. On the
+/// generated viaduct (`corpus::large`, a quadrotor stopping at points among 20 piers and a
+/// deck) a plan costs 2.5-4 ms of CPU per leg (25 to 200 points), so the limit is about 10-15
+/// minutes of CPU (`docs/performance.md`, "Large missions"). Above [`NEIGHBOUR_THRESHOLD`]
+/// nodes only the neighbours' arcs are searched ([`searched_legs`]), and [`MAX_POINTS`] is
+/// the limit that binds.
 pub const MAX_LEGS: usize = 250_000;
+
+/// The most points (the base not counted) of a mission the planner takes, whatever the legs:
+/// the matrices' entries, the chains that price the arcs not searched, the router and the plan
+/// file grow as the square of the points. A 528-point survey plans in 106 s, 92 s of them
+/// routing and legs, growing as about the 2.5th power of the points from 324 to 528
+/// (`docs/planning.md`, "Large missions"): 1,000 points, some 8 minutes.
+pub const MAX_POINTS: usize = 1_000;
 
 /// The CPU time of one leg of a plan among obstacles, s: the least of the figures behind
 /// [`MAX_LEGS`], for the refusal's estimate of the work it spares.
@@ -41,20 +49,40 @@ pub struct Size {
     /// One matrix per forecast segment for an inspection mission; one for waypoints (the
     /// plan's record); none for a track.
     pub matrices: usize,
-    /// Entries off the diagonal, over every matrix: `matrices * nodes * (nodes - 1)`.
+    /// Legs searched, over every matrix, at most: `matrices * searched_legs(nodes)`.
     pub legs: usize,
 }
 
+/// The legs one matrix of `nodes` nodes searches, at most: every entry off the diagonal up to
+/// [`NEIGHBOUR_THRESHOLD`] nodes, else the base's row and column and each node's arcs to and
+/// from its [`NEIGHBOURS`] nearest (an arc two nodes share as neighbours counted twice, and the
+/// rare arc no chain joins, searched after, not at all: `travel_times_at`).
+pub fn searched_legs(nodes: usize) -> usize {
+    let every = nodes.saturating_mul(nodes.saturating_sub(1));
+    if nodes <= NEIGHBOUR_THRESHOLD {
+        return every;
+    }
+    let near = nodes
+        .saturating_mul(2 * NEIGHBOURS)
+        .saturating_add(2 * (nodes - 1));
+    near.min(every)
+}
+
 impl Size {
-    /// The most points (nodes less the base) whose matrices stay within `max_legs`.
+    /// Whether the planner takes a mission of this size: at most [`MAX_POINTS`] points and
+    /// `max_legs` legs searched.
+    pub fn within(&self, max_legs: usize) -> bool {
+        self.nodes.saturating_sub(1) <= MAX_POINTS && self.legs <= max_legs
+    }
+
+    /// The most points (nodes less the base) a mission of these matrices may have: at most
+    /// [`MAX_POINTS`], and its legs within `max_legs`.
     pub fn max_points(&self, max_legs: usize) -> usize {
-        let per_matrix = max_legs / self.matrices.max(1);
-        // The largest n with n (n - 1) <= per_matrix, then less the base.
-        let mut n = ((per_matrix as f64).sqrt() as usize).max(1) + 1;
-        while n > 1 && n.saturating_mul(n - 1) > per_matrix {
-            n -= 1;
-        }
-        n.saturating_sub(1)
+        // Not monotonic at the neighbour threshold (fewer legs above it): count down.
+        (0..=MAX_POINTS)
+            .rev()
+            .find(|&p| self.matrices.max(1).saturating_mul(searched_legs(p + 1)) <= max_legs)
+            .unwrap_or(0)
     }
 }
 
@@ -67,13 +95,10 @@ pub fn size(mission: &Mission, wind: &WindField) -> Size {
         crate::ir::Task::Waypoints(_) => 1,
         crate::ir::Task::Track(_) => 0,
     };
-    let legs = matrices
-        .saturating_mul(nodes)
-        .saturating_mul(nodes.saturating_sub(1));
     Size {
         nodes,
         matrices,
-        legs,
+        legs: matrices.saturating_mul(searched_legs(nodes)),
     }
 }
 
@@ -85,6 +110,10 @@ pub struct TravelTimes {
     pub seconds: Vec<Vec<Option<f64>>>,
     /// `(i, j, reason)` for every `None`, in row-major order.
     pub blocked: Vec<(usize, usize, GeometricError)>,
+    /// `(i, j)` of every arc priced by the fastest chain of searched arcs rather than searched
+    /// (a large mission's non-neighbours, [`NEIGHBOUR_THRESHOLD`]), in row-major order: an
+    /// estimate, which `plan::tours` searches before a tour flies it.
+    pub estimated: Vec<(usize, usize)>,
 }
 
 /// `t[i][j]`: the fast generator's time (s) from `nodes[i]` to `nodes[j]`. The forecast wind
@@ -112,7 +141,10 @@ pub fn travel_times(
 /// 3. those that ran out, with the full budget, unless their row or column has no arc at all
 ///    (no probe opened it and nothing else in it succeeded): that one keeps its reasons. A
 ///    departure that leaves for neither the base nor its two nearest nodes with the full
-///    search, nor for any node within the small budget, is taken to have no way out.
+///    search, nor for any node within the small budget, is taken to have no way out;
+/// 4. above [`NEIGHBOUR_THRESHOLD`] nodes, passes 1-3 take only the arcs between neighbours
+///    and those of the base ([`neighbour_arcs`]), and the others are priced by the fastest
+///    chain of the arcs found ([`shortest_paths`]); an arc no chain joins is searched in full.
 ///
 /// This spares a refused mission the full search of every arc of its isolated points
 /// (`docs/planning.md`, "Obstacles", with the seeds on which the matrices were the single full
@@ -122,6 +154,30 @@ pub fn travel_times_at(
     nodes: &[&Node],
     wind: &WindField,
     starts: &[f64],
+) -> Vec<TravelTimes> {
+    let sparsity = Sparsity {
+        above: NEIGHBOUR_THRESHOLD,
+        nearest: NEIGHBOURS,
+    };
+    travel_times_sparse(mission, nodes, wind, starts, sparsity)
+}
+
+/// Which arcs a matrix searches: all of them up to `above` nodes (the base included), else
+/// those between each node and its `nearest` nearest (both ways) and those of the base
+/// ([`NEIGHBOUR_THRESHOLD`], [`NEIGHBOURS`]; the tests lower them).
+#[derive(Debug, Clone, Copy)]
+struct Sparsity {
+    above: usize,
+    nearest: usize,
+}
+
+/// [`travel_times_at`] with the arcs searched set by `sparsity`.
+fn travel_times_sparse(
+    mission: &Mission,
+    nodes: &[&Node],
+    wind: &WindField,
+    starts: &[f64],
+    sparsity: Sparsity,
 ) -> Vec<TravelTimes> {
     let n = nodes.len();
     // The fail-fast test of each node as a departure and as an arrival (the same for its whole
@@ -180,6 +236,13 @@ pub fn travel_times_at(
             }
         };
     let mut entries: Vec<Entry> = vec![None; total];
+    // A large mission searches only the arcs between neighbours (and those of the base); the
+    // others are priced after the passes ([`shortest_paths`]).
+    let searched = neighbour_arcs(nodes, sparsity);
+    let searched_entry = |k: usize| {
+        let (_, i, j) = index(k);
+        searched.as_ref().is_none_or(|s| s[i * n + j])
+    };
     let ok = |entries: &[Entry], k: usize| entries[k].as_ref().is_some_and(|e| e.0.is_ok());
     // 1: the probes of every row and column, in full.
     let probes: Vec<Vec<usize>> = (0..n).map(|i| probes_of(nodes, i)).collect();
@@ -213,7 +276,9 @@ pub fn travel_times_at(
         let (m, i, j) = index(k);
         open[m * n + i][0] && open[m * n + j][1]
     };
-    let rest: Vec<usize> = (0..total).filter(|&k| entries[k].is_none()).collect();
+    let rest: Vec<usize> = (0..total)
+        .filter(|&k| entries[k].is_none() && searched_entry(k))
+        .collect();
     let small_ones: Vec<usize> = rest.iter().copied().filter(|&k| !both_open(k)).collect();
     run(&mut entries, rest, &|k| {
         if both_open(k) {
@@ -238,7 +303,17 @@ pub fn travel_times_at(
         })
         .collect();
     run(&mut entries, again, &|_| full);
-    // Every entry is computed by now (pass 2 took all that pass 1 left).
+    // 4 (large missions): the arcs between non-neighbours, by the fastest chain of searched
+    // arcs; those no chain joins are searched, in full.
+    let mut estimated = vec![false; total];
+    if searched.is_some() {
+        let (chained, unjoined) = shortest_paths(&mut entries, starts.len(), n);
+        for k in chained {
+            estimated[k] = true;
+        }
+        run(&mut entries, unjoined, &|_| full);
+    }
+    // Every entry is computed by now (pass 2 took all that pass 1 left, pass 4 the rest).
     let entries: Vec<Result<f64, GeometricError>> = entries
         .into_iter()
         .map(|e| e.map_or(Err(GeometricError::NoConstruction), |(r, _)| r))
@@ -246,7 +321,12 @@ pub fn travel_times_at(
     let mut entries = entries.into_iter();
     starts
         .iter()
-        .map(|_| {
+        .enumerate()
+        .map(|(m, _)| {
+            let estimated = (0..n * n)
+                .filter(|&ij| estimated[m * n * n + ij])
+                .map(|ij| (ij / n, ij % n))
+                .collect();
             let mut blocked = Vec::new();
             let seconds = (0..n)
                 .map(|i| {
@@ -264,7 +344,11 @@ pub fn travel_times_at(
                         .collect()
                 })
                 .collect();
-            TravelTimes { seconds, blocked }
+            TravelTimes {
+                seconds,
+                blocked,
+                estimated,
+            }
         })
         .collect()
 }
@@ -277,6 +361,104 @@ pub fn travel_times_at(
 /// 1710064, 1710147; whole process, medians of three): 150, 80, 40 and 15 solves each did
 /// better than the one before, 15 by 2-8 % over 40.
 const FIRST_PASS_SOLVES: u32 = 15;
+
+/// Above this many nodes (the base included), the matrix searches only the arcs between each
+/// node and its [`NEIGHBOURS`] nearest (both ways) and those of the base: a survey makes
+/// hundreds of points, and the full matrix (n^2 searches among the obstacles) then costs
+/// minutes where the routing and the legs cost seconds (`docs/planning.md`, "Large
+/// missions"). Below it every arc is searched, as before.
+pub const NEIGHBOUR_THRESHOLD: usize = 120;
+
+/// The nearest nodes whose arcs a large mission searches.
+pub const NEIGHBOURS: usize = 16;
+
+/// `searched[i * n + j]`: whether the arc i -> j is searched (`None`: every arc is).
+fn neighbour_arcs(nodes: &[&Node], sparsity: Sparsity) -> Option<Vec<bool>> {
+    let n = nodes.len();
+    if n <= sparsity.above {
+        return None;
+    }
+    let mut searched = vec![false; n * n];
+    for i in 0..n {
+        searched[i] = true; // the base's row
+        searched[i * n] = true; // and column
+        let p = nodes[i].config.position_m;
+        let mut others: Vec<usize> = (1..n).filter(|&j| j != i).collect();
+        others.sort_by(|&a, &b| {
+            let d = |j: usize| (nodes[j].config.position_m - p).norm();
+            d(a).total_cmp(&d(b))
+        });
+        for &j in others.iter().take(sparsity.nearest) {
+            searched[i * n + j] = true;
+            searched[j * n + i] = true;
+        }
+    }
+    Some(searched)
+}
+
+/// Prices every arc that was not searched by the fastest chain of searched arcs joining its
+/// ends (Dijkstra from each node over the arcs found), in each of the `matrices`. A direct leg
+/// is mostly faster than a chain of legs that stops on the way (a median of 2.3 times on the
+/// 300-point survey of `examples/survey_scale.rs`), but not always: a short arc that the
+/// fast generator takes round a pier can be slower than the chain through a point beside it
+/// (1 % of the arcs there, by up to 39 s). The router is drawn to such arcs, so `plan::tours`
+/// searches every estimated arc its tours use and routes again before any leg is planned.
+/// Returns the arcs so priced and those no chain joins, to be searched.
+fn shortest_paths(
+    entries: &mut [Option<(Result<f64, GeometricError>, bool)>],
+    matrices: usize,
+    n: usize,
+) -> (Vec<usize>, Vec<usize>) {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let (mut chained, mut unjoined) = (Vec::new(), Vec::new());
+    for m in 0..matrices {
+        let at = |i: usize, j: usize| m * n * n + i * n + j;
+        let arcs: Vec<Vec<(usize, f64)>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .filter(|&j| j != i)
+                    .filter_map(|j| match &entries[at(i, j)] {
+                        Some((Ok(t), _)) => Some((j, *t)),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect();
+        for i in 0..n {
+            // Times are non-negative: ordered by their bits.
+            let mut best = vec![f64::INFINITY; n];
+            let mut heap = BinaryHeap::new();
+            best[i] = 0.0;
+            heap.push(Reverse((0.0f64.to_bits(), i)));
+            while let Some(Reverse((bits, u))) = heap.pop() {
+                let d = f64::from_bits(bits);
+                if d > best[u] {
+                    continue;
+                }
+                for &(v, t) in &arcs[u] {
+                    let dv = d + t;
+                    if dv < best[v] {
+                        best[v] = dv;
+                        heap.push(Reverse((dv.to_bits(), v)));
+                    }
+                }
+            }
+            for (j, &d) in best.iter().enumerate() {
+                let k = at(i, j);
+                if entries[k].is_none() {
+                    if d.is_finite() {
+                        entries[k] = Some((Ok(d), false));
+                        chained.push(k);
+                    } else {
+                        unjoined.push(k);
+                    }
+                }
+            }
+        }
+    }
+    (chained, unjoined)
+}
 
 /// The nodes node `i`'s row and column are probed with, in full, before the rest: the base (in
 /// open air, as a rule) and the two nearest other nodes.
@@ -374,24 +556,149 @@ pub fn mission_nodes(mission: &Mission) -> Vec<&Node> {
 mod tests {
     use super::*;
 
+    /// Twelve stops in two rows of six, 12 m apart, beside a wall, in a steady wind.
+    const ROWS: &str = "mission \"rows\" {
+  vehicle \"quad\" quadrotor {
+    mass 2.4 kg; inertia (0.03, 0.03, 0.05) kg*m^2; arm 0.3 m; thrust 0 N .. 50 N
+    endurance 20 min; reserve 120 s; turnaround 4 min
+  }
+  limits {
+    speed 0.2 m/s .. 5.5 m/s; path_angle -30 deg .. 30 deg; climb_rate -15 deg/s .. 15 deg/s
+    turn_rate -25 deg/s .. 25 deg/s; accel -1.5 m/s^2 .. 1.5 m/s^2
+  }
+  wind { steady (1.2, 1.6, 0) m/s from 0 s }
+  obstacles { clearance 2 m; box \"wall\" (-5, 4, 0) m .. (70, 6, 15) m }
+  base \"home\" at (-20, -20, 0) m heading 90 deg speed 0.2 m/s
+  inspect \"a0\" at (0, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a1\" at (12, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a2\" at (24, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a3\" at (36, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a4\" at (48, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"a5\" at (60, 0, 5) m heading 90 deg speed 0.5 m/s
+  inspect \"b0\" at (0, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b1\" at (12, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b2\" at (24, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b3\" at (36, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b4\" at (48, -12, 9) m heading 0 deg speed 0.5 m/s
+  inspect \"b5\" at (60, -12, 9) m heading 0 deg speed 0.5 m/s
+}
+";
+
     #[test]
-    fn max_points_is_the_largest_count_within_the_limit() {
+    fn a_neighbour_matrix_searches_the_near_arcs_and_prices_the_others_by_their_chains() {
+        let outcome = crate::check_source(ROWS);
+        assert!(!outcome.has_errors(), "{:?}", outcome.problems);
+        let m = outcome.mission.expect("the mission checks");
+        let nodes = mission_nodes(&m);
+        let n = nodes.len();
+        assert_eq!(n, 13);
+        let wind = WindField::new(&m.wind);
+        let every = Sparsity {
+            above: usize::MAX,
+            nearest: 0,
+        };
+        // Two nearest: the probes' arcs (the base and the two nearest) are the searched ones.
+        let near = Sparsity {
+            above: 0,
+            nearest: 2,
+        };
+        assert!(neighbour_arcs(&nodes, every).is_none());
+        let searched = neighbour_arcs(&nodes, near).expect("above the threshold");
+        let full = travel_times_sparse(&m, &nodes, &wind, &[0.0], every).swap_remove(0);
+        let sparse = travel_times_sparse(&m, &nodes, &wind, &[0.0], near).swap_remove(0);
+        assert!(full.blocked.is_empty(), "{:?}", full.blocked);
+        assert!(sparse.blocked.is_empty(), "{:?}", sparse.blocked);
+        let t = |times: &TravelTimes, i: usize, j: usize| {
+            let x = times.seconds[i][j].expect("every arc has a time");
+            assert!(x.is_finite() && x >= 0.0, "t[{i}][{j}] = {x}");
+            x
+        };
+        // The fastest chains of the searched arcs (Floyd-Warshall, independent of the
+        // matrix's Dijkstra).
+        let mut chain = vec![vec![f64::INFINITY; n]; n];
+        for i in 0..n {
+            for j in 0..n {
+                if i == j {
+                    chain[i][j] = 0.0;
+                } else if searched[i * n + j] {
+                    chain[i][j] = t(&sparse, i, j);
+                }
+            }
+        }
+        for k in 0..n {
+            for i in 0..n {
+                for j in 0..n {
+                    chain[i][j] = chain[i][j].min(chain[i][k] + chain[k][j]);
+                }
+            }
+        }
+        let mut unsearched = 0;
+        for i in 0..n {
+            for j in (0..n).filter(|&j| j != i) {
+                let (direct, priced) = (t(&full, i, j), t(&sparse, i, j));
+                if searched[i * n + j] {
+                    // The same search as in the full matrix.
+                    assert_eq!(
+                        priced.to_bits(),
+                        direct.to_bits(),
+                        "searched arc {i} -> {j}: {priced} s, {direct} s in the full matrix"
+                    );
+                } else {
+                    unsearched += 1;
+                    assert!(
+                        (priced - chain[i][j]).abs() <= 1e-9 * chain[i][j],
+                        "{i} -> {j}: {priced} s, its fastest chain {} s",
+                        chain[i][j]
+                    );
+                    // A chain stops on the way: never faster than the direct leg here.
+                    assert!(
+                        priced >= direct,
+                        "{i} -> {j}: chain {priced} s, direct {direct} s"
+                    );
+                }
+            }
+        }
+        // Each point has at most 2 neighbours of its own, and the base's row and column are
+        // searched: most of the 12 * 11 arcs between points are priced by chains.
+        assert!(
+            unsearched >= 12 * 11 / 2,
+            "{unsearched} arcs priced by chains"
+        );
+    }
+
+    #[test]
+    fn max_points_is_the_largest_count_within_the_limits() {
+        // Every entry up to the threshold, then the neighbours' and the base's (2 n 16 +
+        // 2 (n - 1)): exact counts, so exact comparisons.
+        assert_eq!(searched_legs(1), 0);
+        assert_eq!(searched_legs(NEIGHBOUR_THRESHOLD), 120 * 119);
+        assert_eq!(searched_legs(NEIGHBOUR_THRESHOLD + 1), 121 * 32 + 240);
+        assert_eq!(searched_legs(5_001), 5_001 * 32 + 10_000);
         for matrices in 1..=4 {
-            for max_legs in [0, 1, 2, 11, 12, 13, 1_000, 250_000, 250_001] {
+            for max_legs in [0, 1, 2, 11, 12, 13, 1_000, 20_000, 250_000, 250_001] {
                 let size = Size {
                     nodes: 10,
                     matrices,
                     legs: 0,
                 };
                 let points = size.max_points(max_legs);
-                let legs = |p: usize| matrices * (p + 1) * p;
+                let legs = |p: usize| matrices * searched_legs(p + 1);
+                assert!(points <= MAX_POINTS);
                 assert!(legs(points) <= max_legs, "{matrices} {max_legs}: {points}");
+                // No count above it, up to the points' limit, is within the legs'.
                 assert!(
-                    legs(points + 1) > max_legs,
+                    (points + 1..=MAX_POINTS).all(|p| legs(p) > max_legs),
                     "{matrices} {max_legs}: {points}"
                 );
             }
         }
+        // A steady forecast's limit is the points', not the legs'.
+        let steady = Size {
+            nodes: 10,
+            matrices: 1,
+            legs: 0,
+        };
+        assert_eq!(steady.max_points(MAX_LEGS), MAX_POINTS);
     }
 
     #[test]

@@ -398,17 +398,22 @@ fn a_mission_of_thousands_of_points_is_refused_before_the_matrix() {
     else {
         panic!("expected a matrix too large, got {e:?}");
     };
-    // The base and 5,000 points, in the forecast and after its step at 600 s.
-    assert_eq!((*nodes, *matrices, *legs), (5_001, 2, 2 * 5_001 * 5_000));
+    // The base and 5,000 points, in the forecast and after its step at 600 s: in each matrix
+    // the base's row and column and each node's 16 neighbours both ways.
+    assert_eq!(
+        (*nodes, *matrices, *legs),
+        (5_001, 2, 2 * (5_001 * 32 + 2 * 5_000))
+    );
     assert_eq!(*limit, missionc::plan::matrix::MAX_LEGS);
-    // The help's count is the largest within the limit.
+    // The help's count is the points' limit, the legs of so many well within theirs.
+    assert_eq!(*max_points, missionc::plan::matrix::MAX_POINTS);
     let size = |points| {
         let m = missionc::check_source(&missionc::corpus::large::viaduct(points))
             .mission
             .expect("checks");
         let wind = missionc::wind::WindField::new(&m.wind);
-        missionc::plan::matrix::size(&m, &wind).legs
+        missionc::plan::matrix::size(&m, &wind)
     };
-    assert!(size(*max_points) <= *limit && size(max_points + 1) > *limit);
+    assert!(size(*max_points).within(*limit) && !size(max_points + 1).within(*limit));
     insta::assert_snapshot!("plan__matrix_too_large", render(&source, e));
 }
