@@ -16,18 +16,23 @@ const { loadGrammar, disagreements } = require("./support/textmate");
 const SNIPPETS = require("../snippets/mission.json");
 const lang = { classOf: language.keywordClasses(), units: new Set(language.unitNames()) };
 
+/** The snippets `expand` was called on since this set was last cleared. */
+const expanded = new Set();
+
 /**
  * A snippet body with every placeholder at its default: `${1:text}` is `text`, `${1|a,b|}` is
  * `a`, `$1`, `${1}` and `$0` are empty, or `$0` is `children` (lines), indented like it.
- * Without `$0`, children go before the last line (the closing `}`).
+ * Without `$0`, children go before the last line (the closing `}`). `typed` maps a tab stop's
+ * number to what a user typed there instead of its default (`${1:text}` stops only).
  */
-function expand(name, children = []) {
+function expand(name, children = [], typed = {}) {
+  expanded.add(name);
   const snippet = SNIPPETS[name];
   assert.ok(snippet, `no snippet ${name}`);
   const lines = snippet.body.map((l) => l.replace(/\t/g, "  "));
   const plain = (l) =>
     l
-      .replace(/\$\{\d+:([^}]*)\}/g, "$1")
+      .replace(/\$\{(\d+):([^}]*)\}/g, (_, k, text) => (k in typed ? typed[k] : text))
       .replace(/\$\{\d+\|([^,|]*)[^}]*\|\}/g, "$1")
       .replace(/\$\{\d+\}|\$\d+/g, "");
   const out = [];
@@ -87,12 +92,14 @@ function missions() {
       expand("planner"),
       expand("control", [expand("operating_point")]),
     ]),
+    // The limits' defaults are a quadrotor's: an airship's are what it can fly at its speeds
+    // (`mission::limits_beyond_vehicle` otherwise), typed into the same tab stops.
     "waypoints, airship": mission("waypoints", [
       expand("vehicle airship"),
-      expand("limits"),
+      expand("limits", [], { 1: "8", 2: "10", 3: "5", 4: "0.5", 5: "0.5", 6: "0.6" }),
       expand("wind", [expand("gust")]), // its first line is the steady snippet
-      expand("base"),
-      expand("waypoint"),
+      expand("base", [], { 4: "8" }),
+      expand("waypoint", [], { 4: "8" }),
     ]),
     "track, point mass": mission("track", [
       expand("vehicle point_mass"),
@@ -112,8 +119,10 @@ function missionc() {
 test("missions assembled from the snippets pass `missionc check --deny-warnings`", { skip: missionc() ? false : "no missionc: set MISSIONC or cargo build" }, () => {
   const bin = missionc();
   assert.ok(fs.existsSync(bin), `MISSIONC=${bin} does not exist`);
-  const used = new Set();
+  expanded.clear();
   const all = missions();
+  // Expanded, or contained in one that was (the wind snippet's first line is the steady one).
+  const used = new Set(expanded);
   for (const text of Object.values(all)) {
     for (const name of Object.keys(SNIPPETS)) if (text.includes(expand(name).split("\n")[0])) used.add(name);
   }
