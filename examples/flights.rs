@@ -165,6 +165,8 @@ fn main() -> ExitCode {
     let mut dwell_m: Vec<f64> = Vec::new();
     let mut dwell_deg: Vec<f64> = Vec::new();
     let mut walls: Vec<f64> = Vec::new();
+    // The slowest flight: (wall time, seed).
+    let mut slowest: Option<(f64, u64)> = None;
     // Chatter of each rate, per flight (sign changes per second), by vehicle.
     let mut chatter: BTreeMap<&str, [Vec<f64>; 3]> = BTreeMap::new();
     let (mut mc_runs, mut mc_successes, mut mc_close) = (0usize, 0usize, 0usize);
@@ -174,6 +176,9 @@ fn main() -> ExitCode {
         let entry = by_kind.entry(f.kind.clone()).or_default();
         entry.0 += 1;
         walls.push(f.flight_wall_s);
+        if slowest.is_none_or(|(w, _)| f.flight_wall_s > w) {
+            slowest = Some((f.flight_wall_s, f.seed));
+        }
         if let Some((runs, ok, close)) = f.monte_carlo {
             mc_runs += runs;
             mc_successes += ok;
@@ -294,9 +299,10 @@ fn main() -> ExitCode {
     }
     walls.sort_by(f64::total_cmp);
     println!(
-        "flight wall time (s, in parallel with others): median {:.3}, max {:.3}",
+        "flight wall time (s, in parallel with others): median {:.3}, max {:.3}{}",
         percentile(&walls, 0.5),
-        walls.last().copied().unwrap_or(f64::NAN)
+        walls.last().copied().unwrap_or(f64::NAN),
+        slowest.map_or(String::new(), |(_, seed)| format!(" (seed {seed})"))
     );
     ExitCode::SUCCESS
 }

@@ -97,7 +97,8 @@ fn rules_and_assembly(
     ) = (&vehicle, &mut limits)
     {
         if q.thrust_n.max >= q.mass_kg * G0 {
-            super::capability::quadrotor_limits(r, name, q, limits, &parts.limit_spans);
+            let wind_mps = strongest_wind_mps(&parts.wind);
+            super::capability::quadrotor_limits(r, name, q, limits, &parts.limit_spans, wind_mps);
         }
     }
     if let (
@@ -115,6 +116,9 @@ fn rules_and_assembly(
         };
         super::capability::airship_limits(r, name, a, limits, &parts.limit_spans, operating);
         within_speed_range(&mut parts, &mut surveyed, limits.speed_mps);
+    }
+    if let (Some(asked), Some(flown)) = (parts.limits.as_ref().and_then(|l| l.as_ref()), &limits) {
+        controllable_as_cut(r, &parts.wind, asked, flown, &parts.limit_spans);
     }
     clear_of_obstacles(r, &parts);
     if let (Some(vehicle), Some(limits)) = (&vehicle, &limits) {
@@ -501,6 +505,56 @@ fn max_factor(wind: &Wind) -> (f64, Option<&str>) {
         .filter(|v| v.factor > 1.0)
         .max_by(|a, b| a.factor.total_cmp(&b.factor))
         .map_or((1.0, None), |v| (v.factor, Some(v.name.as_str())))
+}
+
+/// The strongest steady forecast wind, the largest Venturi factor applied (as
+/// [`controllability`] takes it), m/s.
+fn strongest_wind_mps(wind: &Wind) -> f64 {
+    let (factor, _) = max_factor(wind);
+    wind.steady
+        .iter()
+        .map(|s| s.velocity_mps.norm() * factor)
+        .fold(0.0, f64::max)
+}
+
+/// [`controllability`] again when a capability cut lowered the top speed (`flown` against the
+/// `asked` limits) below the forecast wind that the asked speed was above: the cut keeps a
+/// quadrotor's speed above the wind where its tilt allows (`capability`), so this is the case
+/// it could not, or an airship's.
+fn controllable_as_cut(
+    r: &mut Reader<'_>,
+    wind: &Wind,
+    asked: &Limits,
+    flown: &Limits,
+    spans: &LimitSpans,
+) {
+    let w = strongest_wind_mps(wind);
+    let (vmax, asked_max) = (flown.speed_mps.max, asked.speed_mps.max);
+    if vmax >= asked_max || w >= asked_max || w < vmax {
+        return;
+    }
+    let (factor, region) = max_factor(wind);
+    let Some(s) = wind
+        .steady
+        .iter()
+        .find(|s| s.velocity_mps.norm() * factor >= vmax)
+    else {
+        return;
+    };
+    r.sink.push(CheckError::WindExceedsSpeed {
+        wind_mps: fmt_num(w),
+        max_mps: fmt_num(vmax),
+        span: s.span,
+        where_: region.map_or(String::new(), |name| {
+            format!(" with the Venturi factor {} of \"{name}\"", fmt_num(factor))
+        }),
+        limit_span: spans.speed,
+        help: format!(
+            "the limits' {} m/s is more than the vehicle can fly (mission::limits_beyond_vehicle): it flies at most {} m/s, which this wind exceeds; fly in less wind, or a vehicle with more thrust",
+            fmt_num(asked_max),
+            fmt_num(vmax)
+        ),
+    });
 }
 
 /// Thesis chapter 2 (abstract): complete controllability needs the wind speed strictly below
