@@ -154,7 +154,11 @@ mod tests {
 
     /// [`windy`] asking a top speed of `top` m/s.
     fn windy_at(wind: f64, top: f64) -> crate::CheckOutcome {
-        crate::check_source(&format!(
+        crate::check_source(&source(wind, top))
+    }
+
+    fn source(wind: f64, top: f64) -> String {
+        format!(
             r#"mission "m" {{
   vehicle "q" quadrotor {{
     mass 1.6 kg
@@ -176,7 +180,7 @@ mod tests {
   base "home" at (0, 0, 0) m heading 0 deg speed 0.2 m/s
   inspect "p" at (40, 20, 5) m heading 90 deg speed 0.5 m/s dwell 10 s
 }}"#
-        ))
+        )
     }
 
     fn codes(outcome: &crate::CheckOutcome) -> Vec<String> {
@@ -214,6 +218,21 @@ mod tests {
             let asked = ((a + k * v).powi(2) + (v * omega).powi(2)).sqrt();
             assert!(asked <= budget + 1e-9, "{wind}: {asked}");
         }
+    }
+
+    #[test]
+    fn node_speeds_are_brought_into_the_cut_range() {
+        let text = source(0.0, 6.0).replace("speed 0.5 m/s dwell", "speed 5 m/s dwell");
+        let outcome = crate::check_source(&text);
+        assert_eq!(codes(&outcome), ["mission::limits_beyond_vehicle"]);
+        let m = outcome.mission.expect("checks");
+        let crate::ir::Task::Inspect(points) = &m.task else {
+            panic!("an inspection");
+        };
+        // Cut to 3.9 m/s (calm: the module doc's step 2), from the 5 m/s written.
+        assert!((m.limits.speed_mps.max - 3.9).abs() < 1e-9);
+        assert!((points[0].config.speed_mps - 3.9).abs() < 1e-9);
+        assert!((m.base.config.speed_mps - 0.2).abs() < 1e-9);
     }
 
     #[test]

@@ -84,7 +84,8 @@ mod tests {
         }
     }
 
-    fn codes(src: &str) -> Vec<String> {
+    /// The codes of `src`'s problems, in order.
+    pub(super) fn codes(src: &str) -> Vec<String> {
         crate::check_source(src)
             .problems
             .iter()

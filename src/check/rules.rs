@@ -99,6 +99,7 @@ fn rules_and_assembly(
         if q.thrust_n.max >= q.mass_kg * G0 {
             let wind_mps = strongest_wind_mps(&parts.wind);
             super::capability::quadrotor_limits(r, name, q, limits, &parts.limit_spans, wind_mps);
+            within_speed_range(&mut parts, &mut surveyed, limits.speed_mps);
         }
     }
     if let (
@@ -143,8 +144,8 @@ impl Parts {
     }
 }
 
-/// The base's and the points' speeds brought into `speed` (after a capability cut, whose
-/// warning says so).
+/// The base's and the points' speeds brought into `speed` (after a capability cut: the
+/// airship's warning says so, docs/language.md for both kinds).
 fn within_speed_range(parts: &mut Parts, surveyed: &mut [Node], speed: Interval) {
     let base = parts.base.iter_mut().flatten();
     for node in base

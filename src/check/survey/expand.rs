@@ -445,6 +445,7 @@ fn within_limits(
 
 #[cfg(test)]
 mod tests {
+    use crate::check::tests::codes;
     use crate::ir::{Mission, Task};
     use std::f64::consts::{FRAC_PI_2, TAU};
 
@@ -471,14 +472,6 @@ mod tests {
                 outcome.problems
             ),
         }
-    }
-
-    fn codes(src: &str) -> Vec<String> {
-        crate::check_source(src)
-            .problems
-            .iter()
-            .map(|p| p.code_string())
-            .collect()
     }
 
     fn angle_gap(a: f64, b: f64) -> f64 {
