@@ -508,6 +508,17 @@ fn max_factor(wind: &Wind) -> (f64, Option<&str>) {
         .map_or((1.0, None), |v| (v.factor, Some(v.name.as_str())))
 }
 
+/// ` with the Venturi factor F of "NAME"` for the largest factor, or nothing: where a wind
+/// diagnostic's speed comes from.
+fn venturi_note(wind: &Wind) -> String {
+    match max_factor(wind) {
+        (factor, Some(name)) => {
+            format!(" with the Venturi factor {} of \"{name}\"", fmt_num(factor))
+        }
+        (_, None) => String::new(),
+    }
+}
+
 /// The strongest steady forecast wind, the largest Venturi factor applied (as
 /// [`controllability`] takes it), m/s.
 fn strongest_wind_mps(wind: &Wind) -> f64 {
@@ -534,7 +545,7 @@ fn controllable_as_cut(
     if vmax >= asked_max || w >= asked_max || w < vmax {
         return;
     }
-    let (factor, region) = max_factor(wind);
+    let (factor, _) = max_factor(wind);
     let Some(s) = wind
         .steady
         .iter()
@@ -546,9 +557,7 @@ fn controllable_as_cut(
         wind_mps: fmt_num(w),
         max_mps: fmt_num(vmax),
         span: s.span,
-        where_: region.map_or(String::new(), |name| {
-            format!(" with the Venturi factor {} of \"{name}\"", fmt_num(factor))
-        }),
+        where_: venturi_note(wind),
         limit_span: spans.speed,
         help: format!(
             "the limits' {} m/s is more than the vehicle can fly (mission::limits_beyond_vehicle): it flies at most {} m/s, which this wind exceeds; fly in less wind, or a vehicle with more thrust",
@@ -562,11 +571,8 @@ fn controllable_as_cut(
 /// the vehicle's speed. Forecast wind is an error; a gust (unknown to the planner) a warning.
 fn controllability(r: &mut Reader<'_>, wind: &Wind, limits: &Limits, spans: &LimitSpans) {
     let vmax = limits.speed_mps.max;
-    let (factor, region) = max_factor(wind);
-    let where_ = match region {
-        Some(name) => format!(" with the Venturi factor {} of \"{name}\"", fmt_num(factor)),
-        None => String::new(),
-    };
+    let (factor, _) = max_factor(wind);
+    let where_ = venturi_note(wind);
     for s in &wind.steady {
         let w = s.velocity_mps.norm() * factor;
         if w >= vmax {

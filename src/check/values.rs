@@ -211,6 +211,19 @@ impl Reader<'_> {
                 format!("`{field}` cannot be negative"),
             ),
         };
+        self.within(field, atom, x, ok, requirement, help)
+    }
+
+    /// `x` if `ok`, else an `out_of_domain` diagnostic on `atom` saying what `field` requires.
+    pub fn within(
+        &mut self,
+        field: &str,
+        atom: &Atom,
+        x: f64,
+        ok: bool,
+        requirement: &str,
+        help: String,
+    ) -> Option<f64> {
         if ok {
             return Some(x);
         }

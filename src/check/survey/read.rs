@@ -206,6 +206,7 @@ fn spacing(r: &mut Reader<'_>, stmt: &Statement, c: &Clauses<'_>) -> Option<Spac
     }
 }
 
+/// [`Reader::within`] with the camera's help: what the spacing formula needs of its fields.
 fn within(
     r: &mut Reader<'_>,
     field: &str,
@@ -214,17 +215,8 @@ fn within(
     ok: bool,
     requirement: &str,
 ) -> Option<f64> {
-    if ok {
-        return Some(x);
-    }
-    r.sink.push(CheckError::OutOfDomain {
-        field: field.to_string(),
-        requirement: requirement.to_string(),
-        value: r.text(atom.span()),
-        span: atom.span(),
-        help: "spacing = 2 standoff tan(fov / 2) (1 - overlap): the field of view is an angle strictly between 0 and 180 deg, the overlap a fraction of the image below 1".to_string(),
-    });
-    None
+    let help = "spacing = 2 standoff tan(fov / 2) (1 - overlap): the field of view is an angle strictly between 0 and 180 deg, the overlap a fraction of the image below 1";
+    r.within(field, atom, x, ok, requirement, help.to_string())
 }
 
 /// `in box (x, y, z) m .. (x, y, z) m`, as on a Venturi region.
