@@ -21,6 +21,13 @@ use std::f64::consts::PI;
 /// integrators, narrow against the 10-20 m dimensions of a deck.)
 pub const TRANSITION_M: f64 = 2.0;
 
+/// Length of a piece of [`WindField::mean_venturi_factor`]'s midpoint rule, m.
+pub const MEAN_FACTOR_STEP_M: f64 = 1.0;
+
+/// At most this many pieces (a survey leg of kilometres: pieces of tens of metres, far from
+/// the regions of a deck that matter).
+pub const MEAN_FACTOR_PIECES: usize = 256;
+
 /// The wind of a mission, ready to be sampled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindField {
@@ -126,6 +133,23 @@ impl WindField {
             .product()
     }
 
+    /// The mean Venturi multiplier along the segment from `a` to `b` (1 without regions): the
+    /// factor the planners scale a leg's forecast by (`LegProblem::wind_at`). The midpoint rule
+    /// on pieces of at most [`MEAN_FACTOR_STEP_M`] (at most [`MEAN_FACTOR_PIECES`] of them):
+    /// the blend is C1 over [`TRANSITION_M`], so a piece of half of it loses nothing visible.
+    pub fn mean_venturi_factor(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+        if self.venturi.is_empty() {
+            return 1.0;
+        }
+        let pieces = ((b - a).norm() / MEAN_FACTOR_STEP_M)
+            .ceil()
+            .clamp(1.0, MEAN_FACTOR_PIECES as f64) as usize;
+        let sum: f64 = (0..pieces)
+            .map(|k| self.venturi_factor(&(a + (b - a) * ((k as f64 + 0.5) / pieces as f64))))
+            .sum();
+        sum / pieces as f64
+    }
+
     /// What the planner may know: the forecast, with Venturi regions, without gusts.
     pub fn forecast(&self, t: f64, p: &Vector3<f64>) -> Vector3<f64> {
         self.steady_at(t) * self.venturi_factor(p)
@@ -194,6 +218,29 @@ mod tests {
     }
 
     const FAR: Vector3<f64> = Vector3::new(-100.0, -100.0, 50.0);
+
+    /// The mean factor along a segment: 1 outside, the factor inside, and on a segment
+    /// symmetric about the region's face the mean of both: the blend is odd about the face
+    /// (`s(d) + s(-d) = 1`), and the midpoint rule's pieces pair up symmetrically, so the
+    /// value is exact to rounding.
+    #[test]
+    fn mean_venturi_factor_is_the_factor_averaged_along_the_segment() {
+        let f = field();
+        let at = |x: f64| Vector3::new(x, 0.0, 9.0);
+        assert_eq!(
+            f.mean_venturi_factor(&FAR, &(FAR + Vector3::new(50.0, 0.0, 0.0))),
+            1.0
+        );
+        assert!((f.mean_venturi_factor(&at(100.0), &at(200.0)) - 1.4).abs() < 1e-12);
+        // Across the face x = 0: 10 m outside, 10 m inside.
+        assert!((f.mean_venturi_factor(&at(-10.0), &at(10.0)) - 1.2).abs() < 1e-12);
+        // A quarter inside (far from the band's ends): 1 + 0.4 / 4, to the band's asymmetry
+        // (none: the band is centred on the face).
+        assert!((f.mean_venturi_factor(&at(-30.0), &at(10.0)) - 1.1).abs() < 1e-12);
+        // Without regions, 1 however long the segment.
+        let calm = WindField::constant(Vector3::new(1.0, 0.0, 0.0));
+        assert_eq!(calm.mean_venturi_factor(&at(0.0), &at(1e5)), 1.0);
+    }
 
     #[test]
     fn forecast_segments_switch_at_their_start_times() {

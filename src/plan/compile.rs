@@ -69,10 +69,10 @@ impl Plan {
         leg: &Leg,
     ) -> LegProblem<'a> {
         if hover::stops(mission) {
-            let w = wind.steady_at(leg.start_s);
             let free =
                 |s: Option<&Sample>, c: &Configuration| s.map_or(c.heading_rad, |s| s.heading_rad);
             let (a, b) = (&self.nodes[leg.from].config, &self.nodes[leg.to].config);
+            let w = hover::leg_wind_at(wind, a, b, leg.start_s);
             let samples = &leg.trajectory.samples;
             return LegProblem {
                 from: hover::hover_config(

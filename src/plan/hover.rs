@@ -233,6 +233,17 @@ pub fn hover_config(
     }
 }
 
+/// The wind a leg from `from` to `to` is planned in at mission time `t`
+/// ([`LegProblem::wind_at`], before the problem exists: its ends are stopped in it).
+pub fn leg_wind_at(
+    wind: &WindField,
+    from: &Configuration,
+    to: &Configuration,
+    t: f64,
+) -> Vector3<f64> {
+    wind.steady_at(t) * wind.mean_venturi_factor(&from.position_m, &to.position_m)
+}
+
 /// How a leg between two stops is flown: the yaw on the spot before it (from the point's
 /// heading to the departure's), and the one after it (from the arrival's heading to the next
 /// point's; none at the base, where the vehicle lands).
@@ -267,12 +278,14 @@ pub fn stop_problem<'a>(
         }
     };
     let departure = |w: &Vector3<f64>| hover_heading(limits, w).unwrap_or(free.0);
-    // The wind of the leg's start: after the yaw, which depends on that wind's heading (one
-    // more pass when a forecast step falls within the yaw).
-    let mut start_s = yaw_start_s + yaw(from.heading_rad, departure(&wind.steady_at(yaw_start_s)));
-    let w = wind.steady_at(start_s);
+    // The leg's wind (`LegProblem::wind_at`: the forecast times the leg's Venturi factor) at
+    // its start: after the yaw, which depends on that wind's heading (one more pass when a
+    // forecast step falls within the yaw).
+    let leg_wind = |t: f64| leg_wind_at(wind, from, to, t);
+    let mut start_s = yaw_start_s + yaw(from.heading_rad, departure(&leg_wind(yaw_start_s)));
+    let w = leg_wind(start_s);
     start_s = yaw_start_s + yaw(from.heading_rad, departure(&w));
-    let w = wind.steady_at(start_s);
+    let w = leg_wind(start_s);
     let leg_from = hover_config(limits, &w, from.position_m, free.0);
     let leg_to = hover_config(limits, &w, to.position_m, free.1);
     let problem = LegProblem {
@@ -314,7 +327,7 @@ pub fn stop_leg<'a>(
         let (problem, stops) = stop_problem(mission, wind, from, to, to_base, yaw_start_s, free);
         time(&problem).map(|t| (problem, stops, t))
     };
-    let free = hover_heading(&mission.limits, &wind.steady_at(yaw_start_s)).is_none();
+    let free = hover_heading(&mission.limits, &leg_wind_at(wind, from, to, yaw_start_s)).is_none();
     if !free {
         return attempt((from.heading_rad, to.heading_rad));
     }

@@ -84,6 +84,22 @@ pub struct LegProblem<'a> {
 pub const TRACKING_MARGIN_M: f64 = 1.0;
 
 impl LegProblem<'_> {
+    /// The forecast the planners fly the leg in at mission time `t`: the forecast segment
+    /// active then, times the mean Venturi factor along the straight line between the leg's
+    /// ends ([`WindField::mean_venturi_factor`]). Ours: the thesis has no Venturi regions, and
+    /// both planners hold the wind constant in space; a leg under a deck planned in the wind
+    /// outside it asks more airspeed of the vehicle than it has (docs/planning.md, "Venturi
+    /// regions").
+    pub fn wind_at(&self, t: f64) -> Vector3<f64> {
+        self.wind.steady_at(t) * self.venturi_factor()
+    }
+
+    /// The leg's Venturi factor (see [`LegProblem::wind_at`]).
+    pub fn venturi_factor(&self) -> f64 {
+        self.wind
+            .mean_venturi_factor(&self.from.position_m, &self.to.position_m)
+    }
+
     /// A planar leg: the mission has no vertical limits, so z and gamma stay fixed.
     pub fn is_planar(&self) -> bool {
         self.limits.vertical.is_none()

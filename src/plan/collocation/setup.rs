@@ -15,13 +15,8 @@ use std::f64::consts::PI;
 pub(super) fn lower_bound_s(problem: &LegProblem) -> f64 {
     let l = problem.limits;
     let d = problem.to.position_m - problem.from.position_m;
-    let mut winds = vec![problem.wind.steady_at(problem.start_s)];
-    winds.extend(
-        problem
-            .wind
-            .switching_times()
-            .map(|t| problem.wind.steady_at(t)),
-    );
+    let mut winds = vec![problem.wind_at(problem.start_s)];
+    winds.extend(problem.wind.switching_times().map(|t| problem.wind_at(t)));
     let w_xy = winds.iter().map(|w| w.xy().norm()).fold(0.0, f64::max);
     let w_z = winds.iter().map(|w| w.z.abs()).fold(0.0, f64::max);
     let horizontal = d.xy().norm() / (l.speed_mps.max + w_xy);
@@ -48,7 +43,7 @@ pub(super) fn phases(problem: &LegProblem, breaks: &[f64], hyp: usize, n: usize)
     let mut out = Vec::with_capacity(count);
     let mut t0 = 0.0;
     for j in 0..count {
-        let wind = problem.wind.steady_at(problem.start_s + t0);
+        let wind = problem.wind_at(problem.start_s + t0);
         let intervals = if j + 1 == count {
             n - each * (count - 1)
         } else {

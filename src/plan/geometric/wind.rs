@@ -5,10 +5,10 @@
 //! the calm-air duration (the map contracts by about |W| / V, derived from
 //! `d duration / d target ~ 1 / V`) until the ground miss `|W| |T_next - T|` is below 1e-10 m.
 //!
-//! The wind is the forecast segment active at the leg's start (`WindField::steady_at`); gusts
-//! are unknown to the planner, Venturi factors and later forecast segments are left to the
-//! collocation planner and the supervision's re-planning. On a planar mission the vertical wind
-//! is ignored (the altitude is held).
+//! The wind is the forecast segment active at the leg's start times the leg's mean Venturi
+//! factor (`LegProblem::wind_at`); gusts are unknown to the planner, later forecast segments are
+//! left to the collocation planner and the supervision's re-planning. On a planar mission the
+//! vertical wind is ignored (the altitude is held).
 
 use super::air::{air_base, air_leg, air_leg_from, AirBase};
 use super::envelope::{check_ends, Envelope};
@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 
 /// The wind the leg is planned with.
 pub fn steady_wind(problem: &LegProblem) -> Vector3<f64> {
-    let w = problem.wind.steady_at(problem.start_s);
+    let w = problem.wind_at(problem.start_s);
     if problem.is_planar() {
         Vector3::new(w.x, w.y, 0.0)
     } else {

@@ -460,6 +460,21 @@ fn line_clear(obstacles: &Obstacles, a: &Vector3<f64>, b: &Vector3<f64>) -> bool
     })
 }
 
+/// Whether a vehicle braking from its measured ground velocity at the limits' deceleration
+/// stays clear of the obstacles: the straight line along that velocity over the stopping
+/// distance `v^2 / (2 a)` keeps the clearance. A hold taken at speed brakes along the line it
+/// flies (seed 2360046: a hold to a point 1.2 m away taken at 6.2 m/s ran into the abutment
+/// behind the point).
+fn stopping_clear(mission: &Mission, measured: &Measured) -> bool {
+    let v = measured.ground_velocity_mps;
+    let brake_mps2 = (-mission.limits.accel_mps2.min).max(mission.limits.accel_mps2.max);
+    if v.norm() < 1e-9 || brake_mps2 <= 0.0 {
+        return true;
+    }
+    let stop = measured.position_m + v * (v.norm() / (2.0 * brake_mps2));
+    line_clear(&mission.obstacles, &measured.position_m, &stop)
+}
+
 /// Step of [`line_clear`]'s check, m.
 const LINE_CHECK_M: f64 = 0.1;
 
@@ -667,12 +682,18 @@ fn fly_tour(
                 speed_mps: first.speed_mps,
             });
         }
+        let samples = &leg.trajectory.samples;
+        let venturi_factor = ctx.forecast.mean_venturi_factor(
+            &samples[0].position_m,
+            &samples[samples.len() - 1].position_m,
+        );
         let mut reference = PathReference {
             trajectory: leg.trajectory.clone(),
             origin_s: t,
             wind: PlanningWind::Forecast {
                 field: ctx.forecast.clone(),
                 start_s: leg.start_s,
+                venturi_factor,
             },
         };
         let mut supervisor =
@@ -732,6 +753,7 @@ fn fly_tour(
                 && distance <= APPROACH_TOLERANCES * tol
                 && (t + 1e-9 >= reference.end_s() || off_reference)
                 && line_clear(&mission.obstacles, &measured.position_m, &target.position_m)
+                && stopping_clear(mission, &measured)
             {
                 break (PointOutcome::Reached, distance);
             }

@@ -6,22 +6,29 @@ use crate::plan::Trajectory;
 use crate::wind::WindField;
 use nalgebra::{SVector, Vector3};
 
-/// The wind a trajectory was planned in: the forecast from the leg's planned start (the plan's
-/// legs) or the wind measured at an update, held constant (re-plans, thesis 3.3.3.1).
+/// The wind a trajectory was planned in: the forecast from the leg's planned start times the
+/// leg's Venturi factor (the plan's legs, `LegProblem::wind_at`) or the wind measured at an
+/// update, held constant (re-plans, thesis 3.3.3.1).
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlanningWind {
-    /// The mission's forecast, the trajectory's `t = 0` being mission time `start_s`.
+    /// The mission's forecast segments times `venturi_factor`, the trajectory's `t = 0` being
+    /// mission time `start_s`.
     Forecast {
         field: WindField,
         start_s: f64,
+        venturi_factor: f64,
     },
     Constant(Vector3<f64>),
 }
 
 impl PlanningWind {
-    fn at(&self, tau: f64, p: &Vector3<f64>) -> Vector3<f64> {
+    fn at(&self, tau: f64) -> Vector3<f64> {
         match self {
-            PlanningWind::Forecast { field, start_s } => field.forecast(start_s + tau, p),
+            PlanningWind::Forecast {
+                field,
+                start_s,
+                venturi_factor,
+            } => field.steady_at(start_s + tau) * *venturi_factor,
             PlanningWind::Constant(w) => *w,
         }
     }
@@ -58,7 +65,7 @@ impl PathReference {
         let last = samples[samples.len() - 1];
         if tau >= last.t_s || samples.len() == 1 {
             let s = last.state();
-            let v = ground_velocity(&s, self.wind.at(last.t_s, &last.position_m));
+            let v = ground_velocity(&s, self.wind.at(last.t_s));
             let p = last.position_m + v * (tau - last.t_s).max(0.0);
             let mut state = s;
             state.fixed_rows_mut::<3>(0).copy_from(&p);
@@ -76,8 +83,8 @@ impl PathReference {
         let h = b.t_s - a.t_s;
         let s = ((tau - a.t_s) / h).clamp(0.0, 1.0);
         let (xa, xb) = (a.state(), b.state());
-        let va = ground_velocity(&xa, self.wind.at(a.t_s, &a.position_m));
-        let vb = ground_velocity(&xb, self.wind.at(b.t_s, &b.position_m));
+        let va = ground_velocity(&xa, self.wind.at(a.t_s));
+        let vb = ground_velocity(&xb, self.wind.at(b.t_s));
         // Cubic Hermite basis on [0, 1] and its derivative.
         let (s2, s3) = (s * s, s * s * s);
         let (h00, h10, h01, h11) = (
