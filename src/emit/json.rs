@@ -202,6 +202,17 @@ pub struct Node {
     /// Absent for a hovering vehicle and a node without dwell.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub loiter: Option<Loiter>,
+    /// The time the tour gives a vehicle that stops here to acquire the point (within the
+    /// point tolerance, still, facing `heading_rad`) before its dwell, s: counted in the
+    /// tour's `flight_time_s`. Absent reads as 0 (the base, waypoints, a vehicle that flies
+    /// through).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub acquire_s: Real,
+}
+
+/// Whether a real is zero (an `acquire_s` left out of the file: the planner's constant or 0).
+fn is_zero(x: &Real) -> bool {
+    x.0.abs() < f64::MIN_POSITIVE
 }
 
 /// A planned loiter (`plan::loiter`).
@@ -416,6 +427,7 @@ pub fn document(plan: &Plan) -> Document {
                     dwell_s: Real(n.dwell_s),
                     hover: plan.stops() && n.role != NodeRole::Waypoint,
                     loiter: n.loiter.as_ref().map(Loiter::of),
+                    acquire_s: Real(n.acquire_s),
                 }
             })
             .collect(),

@@ -157,7 +157,7 @@ pub enum EmitError {
     #[error("`{path}` is {found_s} s, but {rule} give {expected_s} s")]
     #[diagnostic(
         code(emit::tour_timing),
-        help("a tour's flight time is its legs' yaws on the spot, trajectories and dwells, a leg starts when the previous one and its dwell ended, a tour after the previous one landed plus the turnaround (`docs/plan-format.md`); re-plan the mission with `missionc plan`")
+        help("a tour's flight time is its legs' yaws on the spot, trajectories, acquisitions and dwells, a leg starts when the previous one and its dwell ended, a tour after the previous one landed plus the turnaround (`docs/plan-format.md`); re-plan the mission with `missionc plan`")
     )]
     TourTiming {
         path: String,

@@ -338,7 +338,17 @@ fn nodes(doc: &Document, mission: &Mission) -> Result<Vec<PlanNode>, EmitError> 
             },
             dwell_s: node.dwell_s.0,
             loiter: None,
+            acquire_s: crate::plan::hover::acquire_allowance_s(mission, role),
         };
+        if !same(node.acquire_s.0, planned.acquire_s) {
+            return Err(mismatch(
+                format!(
+                    "`{}` has an acquisition of {} s in the plan, the planner gives it {} s",
+                    ir.name, node.acquire_s.0, planned.acquire_s
+                ),
+                Some(ir),
+            ));
+        }
         // The loiter is the planner's for this mission (`plan::loiter::for_node`).
         planned.loiter = crate::plan::loiter::for_node(mission, &planned);
         let written = planned.loiter.as_ref().map(json::Loiter::of);

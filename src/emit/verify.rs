@@ -7,7 +7,7 @@
 //! 2. per tour, in mission time: each leg starts when the previous leg, its arrival yaw and
 //!    the dwell ended (the first when the previous tour landed plus the turnaround), its yaws
 //!    on the spot are its headings' turns at the yaw rate, and `flight_time_s` is the sum of
-//!    yaws, legs and dwells, composed as the planner composes them (`fly_tour_with`); the
+//!    yaws, legs, acquisitions and dwells, composed as the planner composes them (`fly_tour_with`); the
 //!    plan's `total_flight_time_s` is the tours' sum (`emit::tour_timing`); an inspection
 //!    tour fits the endurance less the reserve, as the planner requires
 //!    (`emit::over_endurance`);
@@ -90,7 +90,8 @@ fn tour_timing(plan: &Plan, mission: &Mission, k: usize, start_s: f64) -> Result
                 } else if l == 0 {
                     "the previous tours, the turnarounds and the departure yaw".into()
                 } else {
-                    "the previous legs, their yaws and dwells and this departure yaw".into()
+                    "the previous legs, their yaws, acquisitions and dwells and this departure yaw"
+                        .into()
                 },
             });
         }
@@ -105,7 +106,10 @@ fn tour_timing(plan: &Plan, mission: &Mission, k: usize, start_s: f64) -> Result
             path: format!("tours[{k}].flight_time_s"),
             found_s: tour.flight_time_s,
             expected_s: flight_s,
-            rule: format!("tour {}'s yaws on the spot, legs and dwells", k + 1),
+            rule: format!(
+                "tour {}'s yaws on the spot, legs, acquisitions and dwells",
+                k + 1
+            ),
         });
     }
     // The planner's own test (`plan::tours`): within the budget up to its rounding.

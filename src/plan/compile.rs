@@ -134,12 +134,16 @@ pub struct PlanNode {
     pub dwell_s: f64,
     /// The loiter that flies the dwell of a vehicle that cannot hover (`plan::loiter`).
     pub loiter: Option<Loiter>,
+    /// The time the plan gives a vehicle that stops at an inspection point to acquire it
+    /// before its dwell (`plan::hover::acquire_allowance_s`), 0 elsewhere.
+    pub acquire_s: f64,
 }
 
 impl PlanNode {
-    /// The time the plan gives the node: its loiter's whole orbits, else its dwell.
+    /// The time the plan gives the node: its acquisition, then its loiter's whole orbits, else
+    /// its dwell.
     pub fn on_point_s(&self) -> f64 {
-        self.loiter.map_or(self.dwell_s, |l| l.duration_s)
+        self.acquire_s + self.loiter.map_or(self.dwell_s, |l| l.duration_s)
     }
 }
 
@@ -394,6 +398,7 @@ pub fn compile_with_progress(
         config: mission.base.config,
         dwell_s: mission.base.dwell_s,
         loiter: None,
+        acquire_s: 0.0,
     };
     let mut nodes = vec![base];
     let mut matrix_seconds = None;
@@ -404,7 +409,7 @@ pub fn compile_with_progress(
             (vec![waypoint_tour(mission, &nodes, &wind, progress)?], None)
         }
         Task::Inspect(points) => {
-            nodes.extend(super::tours::inspection_nodes(points));
+            nodes.extend(super::tours::inspection_nodes(mission, points));
             super::loiter::attach(mission, &mut nodes);
             let (tours, times) = super::tours::inspection_tours(mission, &nodes, &wind, progress)?;
             matrix_seconds = Some(times.seconds);
@@ -516,6 +521,7 @@ fn node(n: &ir::Node, role: NodeRole) -> PlanNode {
         config: n.config,
         dwell_s: n.dwell_s,
         loiter: None,
+        acquire_s: 0.0,
     }
 }
 
@@ -985,6 +991,43 @@ pub(crate) mod tests {
                 plan.travel_time_s.len() == n && plan.travel_time_s.iter().all(|r| r.len() == n)
             );
             assert!(!plan.controller.operating_points.is_empty());
+        }
+    }
+
+    /// A quadrotor's inspection tour budgets each point's acquisition: the tour's time is its
+    /// legs, yaws and dwells plus `ACQUIRE_ALLOWANCE_S` per point, and the next leg starts that
+    /// much later; the base gets none.
+    #[test]
+    fn a_quadrotor_tour_budgets_the_acquisition_of_each_point() {
+        let (mission, plan) = compiled(include_str!("../../missions/viaduct-pier.mission"));
+        assert!(hover::stops(&mission));
+        // Copied constants: exact.
+        let exact = |a: f64, b: f64| (a - b).abs() < 1e-15;
+        assert!(exact(plan.nodes[0].acquire_s, 0.0));
+        assert!(
+            plan.nodes[1..]
+                .iter()
+                .all(|n| n.role == NodeRole::Inspect
+                    && exact(n.acquire_s, hover::ACQUIRE_ALLOWANCE_S))
+        );
+        for tour in &plan.tours {
+            let start_s = tour.legs[0].start_s - tour.legs[0].departure_yaw_s;
+            let clock = check_tour_legs(&mission, &plan, tour, start_s);
+            // Sums of ~100 s terms: rounding ~1e-13.
+            assert!((tour.flight_time_s - (clock - start_s)).abs() < 1e-9);
+            let flown: f64 = tour
+                .legs
+                .iter()
+                .map(|l| {
+                    l.departure_yaw_s
+                        + l.trajectory.duration_s()
+                        + l.arrival_yaw_s
+                        + plan.nodes[l.to].dwell_s
+                })
+                .sum();
+            let points = tour.nodes.iter().filter(|&&k| k != 0).count();
+            let budgeted = flown + points as f64 * hover::ACQUIRE_ALLOWANCE_S;
+            assert!((tour.flight_time_s - budgeted).abs() < 1e-9);
         }
     }
 

@@ -28,6 +28,7 @@
 //! chord first. The point's own speed and path angle are then not used. A point mass and an
 //! airship keep the thesis's configuration semantics.
 //!
+use super::compile::NodeRole;
 use super::geometric::{self, GeometricError, Options};
 use super::LegProblem;
 use crate::control::rclf::wrap_angle;
@@ -198,6 +199,26 @@ pub fn stops(mission: &Mission) -> bool {
         &mission.vehicle.kind,
         matches!(mission.task, Task::Inspect(_)),
     )
+}
+
+/// The time the plan gives a vehicle that stops at its points to acquire an inspection point
+/// before its dwell, s: the simulator's acquisition (`sim::flight::hover::acquire`) holds the
+/// point until the vehicle is within the point tolerance, still and facing the point's heading,
+/// which the legs and yaws do not budget. Measured on generated missions (seeds 2360029,
+/// 2360031, 16 acquisitions): 1.2-8.9 s, mean 4.5 s; tours of 6-12 points that ran 8-58 s past
+/// their endurance spent 25-40 s of it acquiring. The mean, rounded up: the tour's sum is what
+/// matters (the vehicle's `reserve` takes the spread).
+pub const ACQUIRE_ALLOWANCE_S: f64 = 5.0;
+
+/// [`ACQUIRE_ALLOWANCE_S`] for a node of role `role` of `mission` when the vehicle stops at its
+/// points and the node is an inspection point, else 0 (the base, a waypoint, a vehicle that
+/// flies through).
+pub fn acquire_allowance_s(mission: &Mission, role: NodeRole) -> f64 {
+    if stops(mission) && role == NodeRole::Inspect {
+        ACQUIRE_ALLOWANCE_S
+    } else {
+        0.0
+    }
 }
 
 /// [`stops`] of a vehicle kind on an inspection mission (`inspect`) or another.

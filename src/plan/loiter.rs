@@ -416,6 +416,7 @@ mod tests {
             config: c,
             dwell_s: 100.0,
             loiter: None,
+            acquire_s: 0.0,
         };
         let l = for_node(&m, &node).expect("a point mass loiters");
         let orbit_s = l.duration_s / l.orbits as f64;

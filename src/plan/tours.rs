@@ -768,14 +768,20 @@ fn fly_tours(
     Ok(tours)
 }
 
-/// The inspection points as plan nodes.
-pub fn inspection_nodes(points: &[crate::ir::Node]) -> impl Iterator<Item = PlanNode> + '_ {
-    points.iter().map(|p| PlanNode {
+/// The inspection points of `mission` (`points`) as plan nodes, with their acquisition
+/// allowance.
+pub fn inspection_nodes<'a>(
+    mission: &Mission,
+    points: &'a [crate::ir::Node],
+) -> impl Iterator<Item = PlanNode> + 'a {
+    let acquire_s = crate::plan::hover::acquire_allowance_s(mission, NodeRole::Inspect);
+    points.iter().map(move |p| PlanNode {
         name: p.name.clone(),
         role: NodeRole::Inspect,
         config: p.config,
         dwell_s: p.dwell_s,
         loiter: None,
+        acquire_s,
     })
 }
 
@@ -871,8 +877,9 @@ mission "five points" {
             config: mission.base.config,
             dwell_s: 0.0,
             loiter: None,
+            acquire_s: 0.0,
         })
-        .chain(inspection_nodes(points))
+        .chain(inspection_nodes(&mission, points))
         .collect();
         let far = 200.0;
         let mut travel = vec![vec![Some(far); 6]; 6];

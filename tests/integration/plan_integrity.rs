@@ -251,7 +251,9 @@ fn retime(v: &mut Value, turnaround_s: f64) {
         .map(|n| {
             (
                 n["name"].as_str().expect("a name").to_string(),
-                n["dwell_s"].as_f64().expect("a dwell"),
+                // The time a tour gives the node: its acquisition (absent: 0) and dwell.
+                n["dwell_s"].as_f64().expect("a dwell")
+                    + n.get("acquire_s").and_then(Value::as_f64).unwrap_or(0.0),
             )
         })
         .collect();
@@ -285,7 +287,7 @@ fn retime(v: &mut Value, turnaround_s: f64) {
 fn a_tour_stretched_beyond_the_endurance_is_refused() {
     let (mission, mut v) = five_points();
     // Tour 1's leg c -> b flown four times slower in time (same samples, same limits): the
-    // tour's 133 s become 157 s, over the 150 s endurance.
+    // tour's 148 s (3 points' acquisitions included) become 173 s, over the 150 s endurance.
     let leg = &mut v["tours"][0]["legs"][1];
     for s in leg["samples"].as_array_mut().expect("samples") {
         s["t_s"] = json!(4.0 * s["t_s"].as_f64().expect("a time"));
