@@ -151,7 +151,7 @@ pub fn text_report(flight: &Flight) -> String {
             match (t.failed_updates, t.safety_stops) {
                 (0, _) => String::new(),
                 (n, 0) => format!(" ({n} re-plans failed)"),
-                (n, s) => format!(" ({n} re-plans failed; stopped {s} times to plan from the hover)"),
+                (n, s) => format!(" ({n} re-plans failed; held clear of the obstacles {s} times to plan again)"),
             },
             if t.back_at_base { "" } else { "; NOT back at the base" },
         );

@@ -61,8 +61,9 @@ pub struct TourReport {
     pub anticipated_updates: usize,
     /// Spatial updates whose re-plan found no leg (the previous reference was kept).
     pub failed_updates: usize,
-    /// Times a hovering vehicle stopped where it was, off its reference with no safe one from
-    /// there, and planned again from the hover.
+    /// Times the vehicle, off its reference with no safe one from there, held clear of the
+    /// obstacles and planned again: a hovering vehicle stopped where it was (and planned from
+    /// the hover), another flew one orbit of a circle that keeps the clearance.
     pub safety_stops: usize,
     pub max_position_error_m: f64,
 }

@@ -12,9 +12,11 @@
 //! - A point is reached within the position tolerance. A vehicle that crosses the point's gate
 //!   (the plane through it across its ground direction) near it but outside the tolerance has
 //!   overshot it: the point is handed to the next one (3.3.3). The last point of a tour (the
-//!   base, or the last waypoint) is never handed on.
-//! - Dwell is flown: a quadrotor hovers on the point, the other kinds loiter on a circle in the
-//!   air mass at the point's speed.
+//!   base, or the last waypoint) is never handed on, nor is an inspection point: the vehicle
+//!   comes back to it (ours: an inspection point handed on is not inspected).
+//! - Dwell is flown: a quadrotor hovers on the point, the other kinds fly the plan's loiter
+//!   (`plan::loiter`, a ground-fixed circle; re-planned from the arrival when the vehicle comes
+//!   in on another heading, [`reentry`]).
 //! - A leg the plan starts with a yaw on the spot (`plan::hover`) is flown so when the vehicle
 //!   is on its start point: it holds the point while it yaws ([`hover`]). After a point it
 //!   did not reach (before its dwell), the yaw is skipped and the leg flown from where the
@@ -303,6 +305,54 @@ mod chatter_tests {
         // A gap of a dwell (10 s) is not flight time.
         c.add(20.0, &[1.0, 0.0, 3.0]);
         assert!((c.per_s()[0] - 10.0).abs() < 1e-9);
+    }
+}
+
+#[cfg(test)]
+mod reentry_tests {
+    use super::{reentry, Configuration, LOITER_REENTRY_RAD};
+    use crate::plan::loiter;
+    use nalgebra::Vector3;
+
+    /// A vehicle arriving on the loiter's entry flies the planned loiter; one arriving the
+    /// other way round gets a loiter entered along its own track (no obstacles: the circle
+    /// tangent to the track), of the planned loiter's whole orbits.
+    #[test]
+    fn a_loiter_is_replanned_only_for_an_arrival_on_another_heading() {
+        // The example's point mass with the limits of `plan::loiter`'s tests: 4 m/s, 30 deg/s
+        // (the example's own, 1 m/s, cannot beat the wind below).
+        let mut mission =
+            crate::check_source(include_str!("../../../missions/example-3-1.mission"))
+                .mission
+                .expect("the example checks");
+        mission.limits.speed_mps.max = 4.0;
+        mission.limits.turn_rate_radps.min = -30f64.to_radians();
+        mission.limits.turn_rate_radps.max = 30f64.to_radians();
+        let point = Vector3::new(10.0, 20.0, 5.0);
+        let w = Vector3::new(1.0, 0.5, 0.0);
+        let at = |heading_rad: f64| Configuration {
+            position_m: point,
+            path_angle_rad: 0.0,
+            heading_rad,
+            speed_mps: 2.0,
+        };
+        let l = loiter::plan(&mission, &point, &at(0.0), w, 60.0).expect("it loiters");
+        let planned = l.trajectory(&point);
+        let entry = planned.samples[0].heading_rad;
+        let near = at(entry + 0.9 * LOITER_REENTRY_RAD);
+        assert!(reentry(&mission, &l, &planned, &point, &near, w).is_none());
+        let reversed = at(entry + std::f64::consts::PI);
+        let (again, wind) =
+            reentry(&mission, &l, &planned, &point, &reversed, w).expect("re-planned");
+        assert_eq!(wind, w);
+        let first = again.samples[0];
+        assert!((first.position_m - point).norm() < 1e-9);
+        // Entered without a turn: the same air heading as the arrival (to the planner's
+        // rounding of the tangent, 1e-9 rad).
+        let turn = crate::control::rclf::wrap_angle(first.heading_rad - reversed.heading_rad);
+        assert!(turn.abs() < 1e-6, "{turn}");
+        // The planned loiter's time, in whole orbits of the new circle.
+        assert!(again.duration_s() > 0.0);
     }
 }
 
@@ -621,13 +671,64 @@ impl Adopted<'_> {
     }
 }
 
+/// A vehicle that arrives at a loiter's point heading farther than this from the loiter's
+/// entry, rad, re-plans the loiter from its arrival ([`reentry`]).
+pub const LOITER_REENTRY_RAD: f64 = std::f64::consts::FRAC_PI_4;
+
+/// The loiter re-planned from the measured arrival `arrived` in the measured wind `w`
+/// (`plan::loiter::plan`, the planner's own choice of circle: tangent to the track where the
+/// clearance allows), when the vehicle arrives heading more than [`LOITER_REENTRY_RAD`] from
+/// the planned loiter's entry (`planned`, of `l`): its trajectory and wind. `None`: the planned
+/// one is flown. The plan's loiter assumes an arrival on the point's configuration; a vehicle
+/// that reached the point within the tolerance on another heading (after re-plans, a loop)
+/// fell behind a reference that set off elsewhere at the loiter's airspeed, and cut through
+/// the structure catching up (corpus seeds 2380085, 2400006: 10-25 m off the circle, inside
+/// the deck and the tower).
+fn reentry(
+    mission: &Mission,
+    l: &loiter::Loiter,
+    planned: &crate::plan::Trajectory,
+    point: &Vector3<f64>,
+    arrived: &Configuration,
+    w: Vector3<f64>,
+) -> Option<(crate::plan::Trajectory, Vector3<f64>)> {
+    let entry = planned.samples.first()?.heading_rad;
+    if crate::control::rclf::wrap_angle(arrived.heading_rad - entry).abs() <= LOITER_REENTRY_RAD {
+        return None;
+    }
+    let dwell_s = l.duration_s;
+    let again = loiter::plan(mission, point, arrived, w, dwell_s)?;
+    Some((again.trajectory(point), again.wind_mps))
+}
+
+/// One orbit of a ground-fixed circle entered along the track of a vehicle in configuration
+/// `c` in the wind `w` (`plan::loiter::plan`: the circle tangent to the track that keeps the
+/// clearance, else one through the vehicle's position that does), when every sample of it
+/// keeps the obstacles' clearance: what a vehicle that cannot hover flies when no re-plan is
+/// safe (issue 19: "loiters clear of obstacles"). `None` when no such circle keeps it, or the
+/// vehicle cannot beat the wind.
+fn clear_circle(
+    mission: &Mission,
+    c: &Configuration,
+    w: Vector3<f64>,
+) -> Option<crate::plan::Trajectory> {
+    // A dwell of 0 s: one orbit (the loiter flies at least one).
+    let l = loiter::plan(mission, &c.position_m, c, w, 0.0)?;
+    let trajectory = l.trajectory(&c.position_m);
+    let clear = trajectory.samples.iter().all(|s| {
+        clearance(&mission.obstacles, &s.position_m)
+            .is_none_or(|d| d >= mission.obstacles.clearance_m)
+    });
+    clear.then_some(trajectory)
+}
+
 /// Per-tour counters.
 #[derive(Default)]
 struct TourCount {
     periodic: usize,
     anticipated: usize,
     failed: usize,
-    /// Stops of a hovering vehicle left with no safe reference.
+    /// Stops of a hovering vehicle, or clear circles of another, left with no safe reference.
     stops: usize,
     max_error_m: f64,
 }
@@ -757,9 +858,11 @@ fn fly_tour(
             {
                 break (PointOutcome::Reached, distance);
             }
-            // A vehicle that stops at the point is not flying through it: it comes back.
+            // A vehicle that stops at the point is not flying through it: it comes back. So
+            // does one that overshoots an inspection point (a waypoint is a fly-by).
             if !last
                 && !stops
+                && target_node.role != NodeRole::Inspect
                 && previous_gate.is_some_and(|g| g < 0.0)
                 && gate >= 0.0
                 && distance <= CAPTURE_TOLERANCES * tol
@@ -850,12 +953,37 @@ fn fly_tour(
                         }
                         continue;
                     }
-                    None => {
-                        if kind == UpdateKind::Spatial {
-                            count.failed += 1;
+                    None if kind == UpdateKind::Spatial => {
+                        count.failed += 1;
+                        // A vehicle that cannot hover, off its reference with no safe one from
+                        // where it flies, circles clear of the obstacles once, then plans again
+                        // from there ([`clear_circle`]): the reference it keeps otherwise passes
+                        // the obstacles closer than it can follow (corpus seed 2410008: 2 m off
+                        // it, 2.6 m from the tower, then inside it).
+                        let circle = (!hovers)
+                            .then(|| clear_circle(mission, &measured.config, w))
+                            .flatten();
+                        match circle {
+                            Some(trajectory) => {
+                                count.stops += 1;
+                                let adopted = Adopted {
+                                    kind,
+                                    t,
+                                    from: &measured.config,
+                                    wind: w,
+                                };
+                                adopted.adopt(
+                                    ctx,
+                                    &mut v,
+                                    &mut supervisor,
+                                    &mut reference,
+                                    trajectory,
+                                );
+                            }
+                            None => supervisor.restart(t, remaining),
                         }
-                        supervisor.restart(t, remaining);
                     }
+                    None => supervisor.restart(t, remaining),
                 }
                 reference.at(t)
             } else {
@@ -936,11 +1064,28 @@ fn fly_tour(
             // A vehicle that cannot hover flies the plan's loiter (`plan::loiter`); where the
             // plan has none (its airspeed cannot beat the forecast), it circles in the air mass.
             let circle = (!hovers).then(|| match &target_node.loiter {
-                Some(l) => PathReference {
-                    trajectory: l.trajectory(&target.position_m),
-                    origin_s: t,
-                    wind: PlanningWind::Constant(l.wind_mps),
-                },
+                Some(l) => {
+                    let planned = l.trajectory(&target.position_m);
+                    match reentry(
+                        mission,
+                        l,
+                        &planned,
+                        &target.position_m,
+                        &measured.config,
+                        w,
+                    ) {
+                        Some((trajectory, wind_mps)) => PathReference {
+                            trajectory,
+                            origin_s: t,
+                            wind: PlanningWind::Constant(wind_mps),
+                        },
+                        None => PathReference {
+                            trajectory: planned,
+                            origin_s: t,
+                            wind: PlanningWind::Constant(l.wind_mps),
+                        },
+                    }
+                }
                 None => PathReference {
                     trajectory: loiter::in_air_mass(
                         mission,
