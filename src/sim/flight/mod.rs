@@ -904,9 +904,24 @@ fn fly_tour(
                     _ => count.anticipated += 1,
                 }
                 let remaining = (reference.end_s() - t).max(0.0);
-                let candidate = replan(mission, &measured.config, &goal, w).filter(|c| {
+                let replanned = replan(mission, &measured.config, &goal, w).filter(|c| {
                     kind == UpdateKind::Spatial || supervisor::replaces(c.duration_s(), remaining)
                 });
+                // A vehicle that cannot hover, off its reference with no safe one from where it
+                // flies, circles clear of the obstacles once, then plans again from there
+                // ([`clear_circle`]): the reference it keeps otherwise passes the obstacles
+                // closer than it can follow (corpus seed 2410008: 2 m off it, 2.6 m from the
+                // tower, then inside it).
+                let circled = replanned.is_none() && !hovers && kind == UpdateKind::Spatial;
+                let candidate = replanned.or_else(|| {
+                    circled
+                        .then(|| clear_circle(mission, &measured.config, w))
+                        .flatten()
+                });
+                if circled {
+                    count.failed += 1;
+                    count.stops += usize::from(candidate.is_some());
+                }
                 match candidate {
                     Some(trajectory) => {
                         let adopted = Adopted {
@@ -952,36 +967,6 @@ fn fly_tour(
                             None => supervisor.restart(t, (reference.end_s() - t).max(0.0)),
                         }
                         continue;
-                    }
-                    None if kind == UpdateKind::Spatial => {
-                        count.failed += 1;
-                        // A vehicle that cannot hover, off its reference with no safe one from
-                        // where it flies, circles clear of the obstacles once, then plans again
-                        // from there ([`clear_circle`]): the reference it keeps otherwise passes
-                        // the obstacles closer than it can follow (corpus seed 2410008: 2 m off
-                        // it, 2.6 m from the tower, then inside it).
-                        let circle = (!hovers)
-                            .then(|| clear_circle(mission, &measured.config, w))
-                            .flatten();
-                        match circle {
-                            Some(trajectory) => {
-                                count.stops += 1;
-                                let adopted = Adopted {
-                                    kind,
-                                    t,
-                                    from: &measured.config,
-                                    wind: w,
-                                };
-                                adopted.adopt(
-                                    ctx,
-                                    &mut v,
-                                    &mut supervisor,
-                                    &mut reference,
-                                    trajectory,
-                                );
-                            }
-                            None => supervisor.restart(t, remaining),
-                        }
                     }
                     None => supervisor.restart(t, remaining),
                 }
