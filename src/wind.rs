@@ -150,6 +150,12 @@ impl WindField {
         sum / pieces as f64
     }
 
+    /// The forecast segment active at `t` times the mean Venturi factor from `a` to `b`: the
+    /// wind the planners fly a leg between those points in (`LegProblem::wind_at`).
+    pub fn leg_wind(&self, t: f64, a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+        self.steady_at(t) * self.mean_venturi_factor(a, b)
+    }
+
     /// What the planner may know: the forecast, with Venturi regions, without gusts.
     pub fn forecast(&self, t: f64, p: &Vector3<f64>) -> Vector3<f64> {
         self.steady_at(t) * self.venturi_factor(p)

@@ -7,10 +7,10 @@
 //! 2. per tour, in mission time: each leg starts when the previous leg, its arrival yaw and
 //!    the dwell ended (the first when the previous tour landed plus the turnaround), its yaws
 //!    on the spot are its headings' turns at the yaw rate, and `flight_time_s` is the sum of
-//!    yaws, legs, acquisitions and dwells, composed as the planner composes them (`fly_tour_with`); the
-//!    plan's `total_flight_time_s` is the tours' sum (`emit::tour_timing`); an inspection
-//!    tour fits the endurance less the reserve, as the planner requires
-//!    (`emit::over_endurance`);
+//!    yaws, legs, acquisitions and dwells, composed as the planner composes them
+//!    (`fly_tour_with`); the plan's `total_flight_time_s` is the tours' sum
+//!    (`emit::tour_timing`); an inspection tour fits the endurance less the reserve, as the
+//!    planner requires (`emit::over_endurance`);
 //! 3. every leg by `plan::trajectory::verify`, against the problem the planner solved for it
 //!    (`Plan::leg_problem`, in the forecast wind of the leg's start): limits
 //!    (`emit::outside_limits`), clearance (`emit::inside_clearance`), the configurations at

@@ -72,7 +72,7 @@ impl Plan {
             let free =
                 |s: Option<&Sample>, c: &Configuration| s.map_or(c.heading_rad, |s| s.heading_rad);
             let (a, b) = (&self.nodes[leg.from].config, &self.nodes[leg.to].config);
-            let w = hover::leg_wind_at(wind, a, b, leg.start_s);
+            let w = wind.leg_wind(leg.start_s, &a.position_m, &b.position_m);
             let samples = &leg.trajectory.samples;
             return LegProblem {
                 from: hover::hover_config(

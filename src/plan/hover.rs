@@ -254,17 +254,6 @@ pub fn hover_config(
     }
 }
 
-/// The wind a leg from `from` to `to` is planned in at mission time `t`
-/// ([`LegProblem::wind_at`], before the problem exists: its ends are stopped in it).
-pub fn leg_wind_at(
-    wind: &WindField,
-    from: &Configuration,
-    to: &Configuration,
-    t: f64,
-) -> Vector3<f64> {
-    wind.steady_at(t) * wind.mean_venturi_factor(&from.position_m, &to.position_m)
-}
-
 /// How a leg between two stops is flown: the yaw on the spot before it (from the point's
 /// heading to the departure's), and the one after it (from the arrival's heading to the next
 /// point's; none at the base, where the vehicle lands).
@@ -302,7 +291,7 @@ pub fn stop_problem<'a>(
     // The leg's wind (`LegProblem::wind_at`: the forecast times the leg's Venturi factor) at
     // its start: after the yaw, which depends on that wind's heading (one more pass when a
     // forecast step falls within the yaw).
-    let leg_wind = |t: f64| leg_wind_at(wind, from, to, t);
+    let leg_wind = |t: f64| wind.leg_wind(t, &from.position_m, &to.position_m);
     let mut start_s = yaw_start_s + yaw(from.heading_rad, departure(&leg_wind(yaw_start_s)));
     let w = leg_wind(start_s);
     start_s = yaw_start_s + yaw(from.heading_rad, departure(&w));
@@ -348,7 +337,11 @@ pub fn stop_leg<'a>(
         let (problem, stops) = stop_problem(mission, wind, from, to, to_base, yaw_start_s, free);
         time(&problem).map(|t| (problem, stops, t))
     };
-    let free = hover_heading(&mission.limits, &leg_wind_at(wind, from, to, yaw_start_s)).is_none();
+    let free = hover_heading(
+        &mission.limits,
+        &wind.leg_wind(yaw_start_s, &from.position_m, &to.position_m),
+    )
+    .is_none();
     if !free {
         return attempt((from.heading_rad, to.heading_rad));
     }

@@ -91,13 +91,8 @@ impl LegProblem<'_> {
     /// outside it asks more airspeed of the vehicle than it has (docs/planning.md, "Venturi
     /// regions").
     pub fn wind_at(&self, t: f64) -> Vector3<f64> {
-        self.wind.steady_at(t) * self.venturi_factor()
-    }
-
-    /// The leg's Venturi factor (see [`LegProblem::wind_at`]).
-    pub fn venturi_factor(&self) -> f64 {
         self.wind
-            .mean_venturi_factor(&self.from.position_m, &self.to.position_m)
+            .leg_wind(t, &self.from.position_m, &self.to.position_m)
     }
 
     /// A planar leg: the mission has no vertical limits, so z and gamma stay fixed.
