@@ -504,10 +504,12 @@ impl Context<'_> {
 /// [`LINE_CHECK_M`]).
 fn line_clear(obstacles: &Obstacles, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
     let n = ((b - a).norm() / LINE_CHECK_M).ceil().max(1.0) as usize;
-    (0..=n).all(|k| {
-        let p = a + (b - a) * (k as f64 / n as f64);
-        clearance(obstacles, &p).is_none_or(|d| d >= obstacles.clearance_m)
-    })
+    (0..=n).all(|k| keeps_clearance(obstacles, &(a + (b - a) * (k as f64 / n as f64))))
+}
+
+/// Whether `p` is at least the clearance away from every obstacle.
+fn keeps_clearance(obstacles: &Obstacles, p: &Vector3<f64>) -> bool {
+    clearance(obstacles, p).is_none_or(|d| d >= obstacles.clearance_m)
 }
 
 /// Whether a vehicle braking from its measured ground velocity at the limits' deceleration
@@ -715,10 +717,10 @@ fn clear_circle(
     // A dwell of 0 s: one orbit (the loiter flies at least one).
     let l = loiter::plan(mission, &c.position_m, c, w, 0.0)?;
     let trajectory = l.trajectory(&c.position_m);
-    let clear = trajectory.samples.iter().all(|s| {
-        clearance(&mission.obstacles, &s.position_m)
-            .is_none_or(|d| d >= mission.obstacles.clearance_m)
-    });
+    let clear = trajectory
+        .samples
+        .iter()
+        .all(|s| keeps_clearance(&mission.obstacles, &s.position_m));
     clear.then_some(trajectory)
 }
 
@@ -783,19 +785,10 @@ fn fly_tour(
                 speed_mps: first.speed_mps,
             });
         }
-        let samples = &leg.trajectory.samples;
-        let venturi_factor = ctx.forecast.mean_venturi_factor(
-            &samples[0].position_m,
-            &samples[samples.len() - 1].position_m,
-        );
         let mut reference = PathReference {
             trajectory: leg.trajectory.clone(),
             origin_s: t,
-            wind: PlanningWind::Forecast {
-                field: ctx.forecast.clone(),
-                start_s: leg.start_s,
-                venturi_factor,
-            },
+            wind: PlanningWind::of_leg(ctx.forecast, leg.start_s, &leg.trajectory),
         };
         let mut supervisor =
             Supervisor::new(mission.supervision, t, reference.trajectory.duration_s());
@@ -1051,24 +1044,19 @@ fn fly_tour(
             let circle = (!hovers).then(|| match &target_node.loiter {
                 Some(l) => {
                     let planned = l.trajectory(&target.position_m);
-                    match reentry(
+                    let again = reentry(
                         mission,
                         l,
                         &planned,
                         &target.position_m,
                         &measured.config,
                         w,
-                    ) {
-                        Some((trajectory, wind_mps)) => PathReference {
-                            trajectory,
-                            origin_s: t,
-                            wind: PlanningWind::Constant(wind_mps),
-                        },
-                        None => PathReference {
-                            trajectory: planned,
-                            origin_s: t,
-                            wind: PlanningWind::Constant(l.wind_mps),
-                        },
+                    );
+                    let (trajectory, wind_mps) = again.unwrap_or((planned, l.wind_mps));
+                    PathReference {
+                        trajectory,
+                        origin_s: t,
+                        wind: PlanningWind::Constant(wind_mps),
                     }
                 }
                 None => PathReference {

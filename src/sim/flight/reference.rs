@@ -22,6 +22,22 @@ pub enum PlanningWind {
 }
 
 impl PlanningWind {
+    /// The wind a plan's leg (`trajectory`, starting at mission time `start_s`) was planned in:
+    /// the forecast `field` times the leg's Venturi factor between its ends (the trajectory's
+    /// first and last samples: the leg problem's ends, `LegProblem::wind_at`).
+    pub fn of_leg(field: &WindField, start_s: f64, trajectory: &Trajectory) -> Self {
+        let samples = &trajectory.samples;
+        let venturi_factor = match (samples.first(), samples.last()) {
+            (Some(a), Some(b)) => field.mean_venturi_factor(&a.position_m, &b.position_m),
+            _ => 1.0,
+        };
+        PlanningWind::Forecast {
+            field: field.clone(),
+            start_s,
+            venturi_factor,
+        }
+    }
+
     fn at(&self, tau: f64) -> Vector3<f64> {
         match self {
             PlanningWind::Forecast {
