@@ -5,7 +5,7 @@
 //! success rate of K runs in random gusts per mission. `bench/flights.sh` runs it.
 //!
 //! ```text
-//! cargo run --release --example flights -- [--count N] [--seed S] [--monte-carlo K] [--law thesis|product] [--quiet]
+//! cargo run --release --example flights -- [--count N] [--seed S] [--monte-carlo K] [--law thesis|product] [--vehicle quadrotor|point_mass|airship] [--quiet]
 //! ```
 
 mod common;
@@ -29,6 +29,9 @@ struct Args {
     quiet: bool,
     /// `--law thesis`: every mission flown by the thesis's law (the product's by default).
     thesis: bool,
+    /// `--vehicle NAME`: only the missions of that generated vehicle (`quadrotor`,
+    /// `point_mass`, `airship`).
+    vehicle: Option<String>,
 }
 
 fn args() -> Result<Args, String> {
@@ -38,6 +41,7 @@ fn args() -> Result<Args, String> {
         monte_carlo: 0,
         quiet: false,
         thesis: false,
+        vehicle: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -56,6 +60,7 @@ fn args() -> Result<Args, String> {
                 "product" => a.thesis = false,
                 other => return Err(format!("--law: `thesis` or `product`, not {other}")),
             },
+            "--vehicle" => a.vehicle = Some(value()?),
             "--bench" => {}
             other => return Err(format!("unknown argument {other}")),
         }
@@ -78,8 +83,11 @@ struct Flown {
 }
 
 /// Plans and flies seed `seed`; `None` when it does not check clean or plan.
-fn fly_seed(seed: u64, runs: usize, thesis: bool) -> Option<Flown> {
+fn fly_seed(seed: u64, runs: usize, thesis: bool, only: Option<&str>) -> Option<Flown> {
     let g = generate(seed);
+    if only.is_some_and(|v| v != g.vehicle.name()) {
+        return None;
+    }
     let outcome = missionc::check_source(&g.source);
     let errors = outcome.has_errors();
     let mut mission = outcome.mission.filter(|_| !errors)?;
@@ -156,7 +164,7 @@ fn main() -> ExitCode {
     };
     let flown: Vec<Flown> = (a.seed..a.seed + a.count)
         .into_par_iter()
-        .filter_map(|seed| fly_seed(seed, a.monte_carlo, a.thesis))
+        .filter_map(|seed| fly_seed(seed, a.monte_carlo, a.thesis, a.vehicle.as_deref()))
         .collect();
     // By kind: (flown, succeeded).
     let mut by_kind: BTreeMap<String, (usize, usize)> = BTreeMap::new();

@@ -22,3 +22,21 @@ impl Rng {
         (self.next() % n as u64) as usize
     }
 }
+
+/// Sign changes of a sequence, counting only swings from beyond `threshold` on one side to
+/// beyond it on the other (as the flight report's chatter figure does).
+pub fn sign_changes(values: &[f64], threshold: f64) -> usize {
+    // The side of the last value beyond the threshold: none yet, below (false), above (true).
+    let mut last: Option<bool> = None;
+    let mut changes = 0;
+    for &v in values {
+        if v.abs() >= threshold {
+            let above = v > 0.0;
+            if last.is_some_and(|l| l != above) {
+                changes += 1;
+            }
+            last = Some(above);
+        }
+    }
+    changes
+}

@@ -26,11 +26,68 @@
 //! is a state.) `U` is clamped to the rate
 //! limits and to the first-order barrier that keeps T, sigma and alpha in their ranges
 //! ([`Envelope`]'s barrier).
+//!
+//! **The smooth step** (the product's default, [`MinNormStep::Smooth`]; `docs/control.md`,
+//! "The airship's smooth step"). The cut step (4.54) is the min-norm `v` in the Euclidean norm:
+//! where psi1 is small it is large, clamped to the bounds, and its sign follows psi1's, which the
+//! step itself flips within one control period; the commanded rates then chatter between their
+//! bounds (15-17 sign changes per second). Instead, with `R = R_scale D^-2` the law's own
+//! control weight (4.62, `D = diag(u_max)`) and `B = [0; 0; I]` (4.39: `X3' = U`), so that
+//! `psi1 = B'Pe` and the LQR control is `-R^-1 psi1`:
+//!
+//! ```text
+//! v = -D^2 psi1 min(psi0 / (psi1' D^2 psi1), c),   c = 1 / (tau lambda_max(D P33 D))
+//! ```
+//!
+//! The first term is the min-norm step in the metric of R (it meets `L' <= -phi_v` as the cut
+//! step does, with the least `v'Rv`); the cap `c` makes it, inside the layer, `kappa` times the
+//! LQR control, `kappa = R_scale c` (about 6 for the corpus's airships, default R_scale).
+//! There `psi1' = P33 v + drift = -c P33 D^2 psi1 + drift`, and `c` is set so that no mode of
+//! psi1 decays faster than `tau` = [`AIRSHIP_LAYER_S`]: a control period `h <= tau / 2` then
+//! shrinks psi1 without changing its sign. It is a boundary layer on the sliding variable psi1
+//! (Slotine & Li, *Applied Nonlinear Control*, 1991, 7.2), whose inside is a scaled LQR law:
+//! LQR's gain margin (Safonov & Athans, IEEE TAC 22(2), 1977: any gain in `[1/2, inf)` on every
+//! input) keeps the linearisation stable for `kappa >= 1/2`. Outside the layer, far from the
+//! reference, the step is large and clamped as the thesis's is, so transients are corrected as
+//! fast. The kinematic law's smooth step (`rclf`) cuts its step to the unit ball of the scaled
+//! rates instead; on the airship that corrected too late (`docs/control.md`).
 
-use super::rclf::{heading_frame, wrap_angle, Envelope, ErrorFrame, HeadingFrame};
+use super::rclf::{heading_frame, wrap_angle, Envelope, ErrorFrame, HeadingFrame, MinNormStep};
 use crate::model::airship::{Airship, Control, State, ATTACK, BANK, CHI, THRUST};
 use crate::model::{Dynamics, WindSample};
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// `tau`, the time constant of the smooth step's layer, s (module doc): within the layer no
+/// mode of psi1 decays faster. Twice the airship's control period (0.05 s), so that a sampled
+/// step does not overshoot psi1 = 0. On the generated surveys (48 airship missions of seeds
+/// 2310000, 2420000, 2460000) a Newton step on psi1 with 0.05 s, 0.1 s and 0.2 s flew 43, 44
+/// and 44 of them to success (`docs/control.md`).
+pub const AIRSHIP_LAYER_S: f64 = 0.1;
+
+/// `D = diag(u_max)`: the largest magnitude of each actuator rate limit (4.62).
+fn rate_scale(model: &Airship) -> Vector3<f64> {
+    let l = model.limits();
+    let m = |i: crate::ir::Interval| i.min.abs().max(i.max.abs());
+    Vector3::new(
+        m(l.thrust_rate_n_per_s),
+        m(l.bank_rate_radps),
+        m(l.attack_rate_radps),
+    )
+}
+
+/// The smooth step's cap `c = 1 / (tau lambda_max(D P33 D))` (module doc), `P33` the actuator
+/// block of `p`. Infinite (no cap: the min-norm step alone) when that block vanishes, which a
+/// stabilising CARE solution with rate limits above zero does not give.
+pub fn layer_cap(p: &SMatrix<f64, 9, 9>, model: &Airship) -> f64 {
+    let d = Matrix3::from_diagonal(&rate_scale(model));
+    let p33 = p.fixed_view::<3, 3>(6, 6).into_owned();
+    let lambda_max = (d * p33 * d).symmetric_eigenvalues().max();
+    if lambda_max > 0.0 {
+        1.0 / (AIRSHIP_LAYER_S * lambda_max)
+    } else {
+        f64::INFINITY
+    }
+}
 
 /// The reference at one instant: the 9-state and its time derivative.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,6 +118,10 @@ pub struct AirshipRclf {
     /// Bound of the unknown part of `[W1; W2]` (m/s and m/s^2 stacked).
     pub wind_bound: f64,
     pub frame: ErrorFrame,
+    /// The cut step of the thesis, or the smooth one (module doc).
+    pub step: MinNormStep,
+    /// The smooth step's cap `c` ([`layer_cap`]); unused by the thesis's step.
+    pub layer_cap: f64,
 }
 
 impl AirshipRclf {
@@ -97,7 +158,20 @@ impl AirshipRclf {
         let psi1 = Vector3::new(g[THRUST], g[BANK], g[ATTACK]);
         let norm2 = psi1.norm_squared();
         let v = if psi0 > 0.0 && norm2 > f64::MIN_POSITIVE {
-            psi1 * (-psi0 / norm2)
+            match self.step {
+                MinNormStep::Thesis => psi1 * (-psi0 / norm2),
+                MinNormStep::Smooth => {
+                    // The min-norm step in R's metric, capped at the layer (module doc).
+                    let d = rate_scale(&self.model);
+                    let dir = psi1.component_mul(&d).component_mul(&d);
+                    let den = psi1.dot(&dir);
+                    if den > f64::MIN_POSITIVE {
+                        dir * -(psi0 / den).min(self.layer_cap)
+                    } else {
+                        Vector3::zeros()
+                    }
+                }
+            }
         } else {
             Vector3::zeros()
         };

@@ -239,7 +239,8 @@ pub enum MinNormStep {
     /// scaled by their bounds, `g^ = psi1 * u_max` (per component),
     /// `w^ = -g^ min(psi0 / |g^|, 1) / |g^|`, `v = u_max * w^`: the min-norm step in that
     /// metric where it is within the bounds, cut to the unit ball (keeping its direction)
-    /// where it is not, instead of clamped per component.
+    /// where it is not, instead of clamped per component. The airship's law makes its step
+    /// smooth its own way ([`crate::control::airship`], module doc).
     #[default]
     Smooth,
 }

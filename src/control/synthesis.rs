@@ -2,7 +2,7 @@
 //! Riccati solve per operating point, the wind bound it rejects, its rate limits and state
 //! envelope) and the airship's 9-state law.
 
-use super::airship::AirshipRclf;
+use super::airship::{layer_cap, AirshipRclf};
 use super::rclf::{
     choose_operating_points, kinematic_schedule, r_weights, Envelope, ErrorFrame, KinematicRclf,
     MinNormStep, ScheduleMetric, SynthesisError,
@@ -177,12 +177,19 @@ pub fn airship_law(
         &r,
     )
     .map_err(|source| SynthesisError::Riccati { index: 0, source })?;
+    let p = SMatrix::<f64, 9, 9>::from_column_slice(sol.p.as_slice());
+    let layer_cap = layer_cap(&p, &model);
     Ok(AirshipRclf {
         model,
-        p: SMatrix::<f64, 9, 9>::from_column_slice(sol.p.as_slice()),
+        p,
         operating_heading_rad: chi,
         m_diag: SVector::<f64, 9>::from_column_slice(&control.m_diag),
         wind_bound: airship_wind_bound(mission),
         frame: ErrorFrame::default(),
+        step: match control.law {
+            ControlLaw::Thesis => MinNormStep::Thesis,
+            ControlLaw::Product => MinNormStep::Smooth,
+        },
+        layer_cap,
     })
 }

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::model::airship::{table_4_6, AeroParams, SPEED};
-use crate::testing::Rng;
+use crate::testing::{sign_changes, Rng};
 use std::f64::consts::PI;
 
 fn deg(d: f64) -> f64 {
@@ -38,15 +38,18 @@ fn law(frame: ErrorFrame) -> (AirshipRclf, State) {
         &r,
     )
     .expect("stabilising");
+    let p = SMatrix::<f64, 9, 9>::from_column_slice(sol.p.as_slice());
     let law = AirshipRclf {
+        layer_cap: layer_cap(&p, &model),
         model,
-        p: SMatrix::<f64, 9, 9>::from_column_slice(sol.p.as_slice()),
+        p,
         operating_heading_rad: deg(45.0),
         m_diag: SVector::<f64, 9>::from_column_slice(&[
             0.1, 0.1, 0.1, 0.001, 1e5, 1e6, 1e-3, 1e-3, 1e-3,
         ]),
         wind_bound: 1.0,
         frame,
+        step: MinNormStep::Thesis,
     };
     (law, x)
 }
@@ -154,4 +157,128 @@ fn the_output_always_respects_the_rate_limits_and_psi1_zero_is_safe() {
     let out = zero.control(&x, &reference(&x0, 0.0), &WindSample::calm());
     assert!(out.psi0 > 0.0);
     assert_eq!(out.control, Control::zeros());
+}
+
+/// The smooth step where its min-norm term is the smaller (outside the layer: psi0 small
+/// against psi1) and unclamped: it meets the same decrease `L' <= -phi_v` as the thesis's
+/// step, with L' by a central difference, over random small errors.
+#[test]
+fn outside_its_layer_the_smooth_step_meets_the_thesis_decrease() {
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    for frame in [ErrorFrame::Fixed, ErrorFrame::Heading] {
+        let (mut law, x0) = law(frame);
+        law.step = MinNormStep::Smooth;
+        law.wind_bound = 0.01;
+        let lim = *law.model.limits();
+        let d = rate_scale(&law.model);
+        let known = WindSample::steady(Vector3::new(0.003, -0.002, 0.0));
+        let t = 20.0;
+        let r = reference(&x0, t);
+        let mut checked = 0;
+        for _ in 0..400 {
+            let mut x = r.state;
+            for (i, scale) in [0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-3, 1.0, 1e-4, 1e-4]
+                .iter()
+                .enumerate()
+            {
+                x[i] += scale * rng.uniform();
+            }
+            let out = law.control(&x, &r, &known);
+            let mut e = x - r.state;
+            e[CHI] = wrap_angle(e[CHI]);
+            let delta = law.frame.rotation(x[CHI], law.operating_heading_rad);
+            let hf = heading_frame(&law.p, &e, delta);
+            let g = hf.gradient;
+            let dl_ddelta = match frame {
+                ErrorFrame::Fixed => 0.0,
+                ErrorFrame::Heading => hf.dl_ddelta,
+            };
+            let psi1 = Vector3::new(g[THRUST], g[BANK], g[ATTACK]);
+            let den = psi1.dot(&psi1.component_mul(&d).component_mul(&d));
+            let u = out.control;
+            let inside = lim.thrust_rate_n_per_s.max - u[0].abs() > 0.0
+                && lim.bank_rate_radps.max - u[1].abs() > 0.0
+                && lim.attack_rate_radps.max - u[2].abs() > 0.0;
+            if !(out.psi0 > 0.0 && out.psi0 / den < law.layer_cap && inside) {
+                continue;
+            }
+            checked += 1;
+            // The worst admissible wind: its unknown part along [g1; Bw' g2] at the bound.
+            let g1 = Vector3::new(g[0], g[1], g[2]);
+            let bw_g2 =
+                law.model.wind_input(&x).transpose() * Vector3::new(g[3], g[4] + dl_ddelta, g[5]);
+            let n = (g1.norm_squared() + bw_g2.norm_squared()).sqrt();
+            let wind = WindSample {
+                velocity_mps: known.velocity_mps + g1 * (law.wind_bound / n),
+                rate_mps2: known.rate_mps2 + bw_g2 * (law.wind_bound / n),
+            };
+            let dx = law.model.derivative(&x, &u, &wind);
+            let l = |h: f64| {
+                law.control(&(x + dx * h), &reference(&x0, t + h), &known)
+                    .lyapunov
+            };
+            let h = 1e-5;
+            // As in the thesis step's test: difference error ~1e-6 against L' of order 1.
+            let l_dot = (l(h) - l(-h)) / (2.0 * h);
+            assert!(
+                l_dot <= -out.phi_v + 1e-5 * (1.0 + out.phi_v),
+                "{frame:?}: L' = {l_dot}, -phi_v = {}",
+                -out.phi_v
+            );
+        }
+        assert!(
+            checked >= 10,
+            "{frame:?}: only {checked} cases outside the layer"
+        );
+    }
+}
+
+/// The sampled closed loop (20 Hz, zero-order hold, RK4 at the control period) on a straight
+/// reference, from 5 m off it: the thesis's cut step flips the bank and attack rates between
+/// their bounds at the control period; the smooth step does not, and both come back to the
+/// reference.
+#[test]
+fn the_smooth_step_does_not_chatter_in_the_sampled_loop() {
+    let (thesis, x0) = law(ErrorFrame::default());
+    let smooth = AirshipRclf {
+        step: MinNormStep::Smooth,
+        ..thesis.clone()
+    };
+    let calm = WindSample::calm();
+    let fly = |l: &AirshipRclf| {
+        let h = 0.05;
+        let mut x = x0;
+        x[1] += 5.0;
+        let (mut bank, mut attack) = (Vec::new(), Vec::new());
+        let steps = 2400;
+        for k in 0..steps {
+            let t = k as f64 * h;
+            let u = l.control(&x, &reference(&x0, t), &calm).control;
+            bank.push(u[1]);
+            attack.push(u[2]);
+            let f = |_: f64, y: &State| l.model.derivative(y, &u, &calm);
+            x = crate::sim::integrate::rk4_step(&f, t, &x, h);
+        }
+        let end = reference(&x0, steps as f64 * h).state;
+        let error = (x.fixed_rows::<3>(0) - end.fixed_rows::<3>(0)).norm();
+        // The chatter figure's threshold: a tenth of each bound.
+        let lim = l.model.limits();
+        let changes = sign_changes(&bank, 0.1 * lim.bank_rate_radps.max)
+            + sign_changes(&attack, 0.1 * lim.attack_rate_radps.max);
+        (changes, error)
+    };
+    let (thesis_changes, thesis_error) = fly(&thesis);
+    let (smooth_changes, smooth_error) = fly(&smooth);
+    assert!(
+        thesis_changes > 100,
+        "thesis: {thesis_changes} sign changes"
+    );
+    assert!(
+        smooth_changes <= 12,
+        "smooth: {smooth_changes} sign changes"
+    );
+    assert!(
+        thesis_error < 1.0 && smooth_error < 1.0,
+        "{thesis_error} {smooth_error}"
+    );
 }

@@ -6,6 +6,7 @@
 use super::*;
 use crate::model::kinematic::Kinematic;
 use crate::model::{Dynamics, WindSample};
+use crate::testing::sign_changes;
 
 fn table_4_1() -> RateLimits {
     RateLimits {
@@ -366,22 +367,6 @@ fn the_smooth_step_is_continuous_and_bounded_and_linear_in_its_layer() {
         // Its decay rate, -V' / dv, at most 1 / SLIDING_LAYER_S.
         assert!(-s[2] / dv <= 1.0 / SLIDING_LAYER_S + 1e-9, "{s:?}");
     }
-}
-
-/// Sign changes of a sequence, counting only swings from beyond `threshold` on one side to
-/// beyond it on the other (as the flight report's chatter figure does).
-fn sign_changes(values: &[f64], threshold: f64) -> usize {
-    let mut last = 0.0f64;
-    let mut changes = 0;
-    for &v in values {
-        if v.abs() >= threshold {
-            if last != 0.0 && v.signum() != last {
-                changes += 1;
-            }
-            last = v.signum();
-        }
-    }
-    changes
 }
 
 /// The sampled closed loop on a line, from 2 m off the track: the thesis's step chatters (its
