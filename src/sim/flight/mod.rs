@@ -23,6 +23,7 @@
 //!   vehicle is.
 
 mod hover;
+mod loiter_clock;
 pub mod reference;
 pub mod supervisor;
 pub mod vehicle;
@@ -1088,10 +1089,13 @@ fn fly_tour(
                 farthest = held.farthest_m;
                 heading_error = Some(held.heading_error_rad);
             }
-            while let Some(circle) = circle.as_ref().filter(|_| t < until - 1e-9) {
+            // The loiter's own clock ([`loiter_clock`]): it starts with the dwell.
+            let dwell_end = t + target_node.dwell_s;
+            let mut clock = t;
+            while let Some(circle) = circle.as_ref().filter(|_| clock < until - 1e-9) {
                 let measured = ctx.measure(&v, t);
                 farthest = farthest.max((measured.position_m - target.position_m).norm());
-                let r = circle.at(t);
+                let r = circle.at(clock);
                 let control = v.last_control();
                 ctx.observe(Instant {
                     t,
@@ -1102,8 +1106,11 @@ fn fly_tour(
                     dwelling: true,
                 })?;
                 let known = ctx.known(t, &measured.position_m, dt);
+                let rate =
+                    loiter_clock::rate(&r, &measured.position_m, until - clock, dwell_end - t);
                 v.step(t, dt, &Command::Track(r), known, ctx.truth);
                 t += dt;
+                clock += rate * dt;
             }
             let measured = ctx.measure(&v, t);
             v.reset_virtual(&measured.config);
