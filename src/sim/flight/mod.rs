@@ -1160,3 +1160,32 @@ fn fly_tour(
     };
     Ok(report)
 }
+
+#[cfg(test)]
+mod planar_tests {
+    use crate::wind::WindField;
+
+    /// A planar mission's law does not correct the altitude, so its virtual vehicle keeps the
+    /// plan's: before, it rose with the vertical wind the estimate measured, and was reset to the
+    /// measured altitude at each re-plan (corpus seed 2480083 climbed away at 60 degrees, then
+    /// flew 5 m above its points and missed them).
+    #[test]
+    fn a_planar_quadrotor_keeps_its_altitude_in_a_vertical_gust() {
+        let mission = crate::check_source(include_str!("testdata/planar-gust.mission"))
+            .mission
+            .expect("the mission checks");
+        assert!(mission.limits.vertical.is_none(), "a planar mission");
+        let plan = crate::plan::compile(&mission).expect("it plans");
+        let flight = super::fly(&mission, &plan, &WindField::new(&mission.wind)).expect("it flies");
+        let highest = flight
+            .record
+            .samples
+            .iter()
+            .map(|s| (s.position_m.z - 6.0).abs())
+            .fold(0.0, f64::max);
+        // The autopilot's altitude loop holds the 0.7 m/s updraft to 5 mm; a virtual vehicle
+        // carried by the measured vertical wind took the quadrotor 1.5 m up.
+        assert!(highest < 0.1, "{highest} m off the plan's altitude");
+        assert!(flight.report.success);
+    }
+}

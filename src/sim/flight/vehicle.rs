@@ -186,11 +186,24 @@ impl Vehicle {
     /// After a re-plan from the measured configuration: the quadrotor's virtual vehicle is
     /// moved there (the other kinds fly their own state).
     pub fn reset_virtual(&mut self, c: &Configuration) {
-        if let Vehicle::Quadrotor { virtual_x, .. } = self {
-            let chi = virtual_x[4];
+        if let Vehicle::Quadrotor { virtual_x, law, .. } = self {
+            let (chi, z) = (virtual_x[4], virtual_x[2]);
             *virtual_x = kinematic_state(c);
             // Keep the heading continuous with the one the law has been flying.
             virtual_x[4] = chi + crate::control::rclf::wrap_angle(c.heading_rad - chi);
+            // Within the envelope the law keeps: a quadrotor's measured path angle after a
+            // hover in a vertical gust can be anything (its speed is near zero), and a planar
+            // mission's law (no climb rate) never turns it back: the virtual vehicle, and the
+            // quadrotor after it, climbed away at 60 degrees (corpus seed 2480083).
+            let (lo, hi) = law.envelope.path_angle_rad;
+            virtual_x[3] = virtual_x[3].clamp(lo, hi);
+            // A planar mission flies at the plan's one altitude, which its law does not
+            // correct: the virtual vehicle keeps it, and the autopilot brings the quadrotor
+            // back to it. Reset to the measured altitude at each re-plan, the same seed was
+            // pushed up 5 m by a vertical gust, a re-plan at a time, and stayed there.
+            if hi <= lo {
+                virtual_x[2] = z;
+            }
         }
     }
 
@@ -243,12 +256,23 @@ impl Vehicle {
                 virtual_u,
                 rotors,
             } => {
+                // A planar mission's virtual vehicle keeps the plan's altitude (as in
+                // `reset_virtual`): it is not carried by the vertical wind, which is the
+                // autopilot's to reject (its drag feed-forward still knows it).
+                let (lo, hi) = law.envelope.path_angle_rad;
+                let mut carried = known;
+                if hi <= lo {
+                    carried.z = 0.0;
+                }
                 let quad_reference = match command {
                     Command::Track(r) => {
                         *virtual_u = law
                             .control(virtual_x, r, &known)
                             .map_or(SVector::zeros(), |o| o.control);
-                        QuadReference::from_kinematic(virtual_x, virtual_u, Some(known))
+                        QuadReference {
+                            known_wind_mps: known,
+                            ..QuadReference::from_kinematic(virtual_x, virtual_u, Some(carried))
+                        }
                     }
                     Command::Hold {
                         position_m,
@@ -278,7 +302,7 @@ impl Vehicle {
                 }
                 // The virtual vehicle: one RK4 step in the known wind, its control held.
                 if let Command::Track(_) = command {
-                    let calm_known = WindSample::steady(known);
+                    let calm_known = WindSample::steady(carried);
                     let kin = Kinematic { limits: law.limits };
                     let held = kin.saturate(virtual_u);
                     let g = |_: f64, y: &SVector<f64, 6>| kin.derivative(y, &held, &calm_known);
