@@ -69,6 +69,34 @@ fn reference(x0: &State, t: f64) -> AirshipReference {
     AirshipReference { state, rate }
 }
 
+/// `L' <= -phi_v` at `x` (the law told `known`) flown with the law's output `out` in the true
+/// wind `wind`, L' by a central difference of the law's own L along the motion (state and the
+/// line reference through `x0`, at `t`).
+fn assert_decrease(
+    law: &AirshipRclf,
+    x0: &State,
+    t: f64,
+    x: &State,
+    known: &WindSample,
+    wind: &WindSample,
+    out: &AirshipLawOutput,
+) {
+    let dx = law.model.derivative(x, &out.control, wind);
+    let l = |h: f64| {
+        law.control(&(x + dx * h), &reference(x0, t + h), known)
+            .lyapunov
+    };
+    let h = 1e-5;
+    let l_dot = (l(h) - l(-h)) / (2.0 * h);
+    // Difference error ~ |L'''| h^2 / 6: L''' ~ 1e4 here, so ~1e-6.
+    assert!(
+        l_dot <= -out.phi_v + 1e-5 * (1.0 + out.phi_v),
+        "{:?}: L' = {l_dot}, -phi_v = {}",
+        law.frame,
+        -out.phi_v
+    );
+}
+
 #[test]
 fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
     // L' measured by a central difference of the law's own L along the motion (state and
@@ -110,19 +138,7 @@ fn unsaturated_the_law_makes_l_decrease_at_least_at_rate_phi_v() {
                 velocity_mps: known.velocity_mps + w,
                 rate_mps2: known.rate_mps2 + wr,
             };
-            let dx = law.model.derivative(&x, &out.control, &wind);
-            let l = |h: f64| {
-                law.control(&(x + dx * h), &reference(&x0, t + h), &known)
-                    .lyapunov
-            };
-            let h = 1e-5;
-            let l_dot = (l(h) - l(-h)) / (2.0 * h);
-            // Difference error ~ |L'''| h^2 / 6: L''' ~ 1e4 here, so ~1e-6.
-            assert!(
-                l_dot <= -out.phi_v + 1e-5 * (1.0 + out.phi_v),
-                "{frame:?}: L' = {l_dot}, -phi_v = {}",
-                -out.phi_v
-            );
+            assert_decrease(&law, &x0, t, &x, &known, &wind, &out);
         }
     }
 }
@@ -212,19 +228,7 @@ fn outside_its_layer_the_smooth_step_meets_the_thesis_decrease() {
                 velocity_mps: known.velocity_mps + g1 * (law.wind_bound / n),
                 rate_mps2: known.rate_mps2 + bw_g2 * (law.wind_bound / n),
             };
-            let dx = law.model.derivative(&x, &u, &wind);
-            let l = |h: f64| {
-                law.control(&(x + dx * h), &reference(&x0, t + h), &known)
-                    .lyapunov
-            };
-            let h = 1e-5;
-            // As in the thesis step's test: difference error ~1e-6 against L' of order 1.
-            let l_dot = (l(h) - l(-h)) / (2.0 * h);
-            assert!(
-                l_dot <= -out.phi_v + 1e-5 * (1.0 + out.phi_v),
-                "{frame:?}: L' = {l_dot}, -phi_v = {}",
-                -out.phi_v
-            );
+            assert_decrease(&law, &x0, t, &x, &known, &wind, &out);
         }
         assert!(
             checked >= 10,
