@@ -275,15 +275,18 @@ fn main() -> ExitCode {
         println!("| {kind} | {k} | {ok} |");
     }
     println!();
-    println!(
-        "quadrotor dwell, farthest from the point (m): {} over {} points",
-        median_p95_max(&mut dwell_m, 2),
-        dwell_m.len()
-    );
-    println!(
-        "quadrotor dwell, largest heading error (deg): {}",
-        median_p95_max(&mut dwell_deg, 1)
-    );
+    // No quadrotor point (no quadrotor flown, e.g. `--vehicle airship`): no dwell figures.
+    if !dwell_m.is_empty() {
+        println!(
+            "quadrotor dwell, farthest from the point (m): {} over {} points",
+            median_p95_max(&mut dwell_m, 2),
+            dwell_m.len()
+        );
+        println!(
+            "quadrotor dwell, largest heading error (deg): {}",
+            median_p95_max(&mut dwell_deg, 1)
+        );
+    }
     println!("chatter: sign changes per second of flight of each commanded rate (the airship's: its actuators' thrust, bank and attack rates)");
     for (vehicle, rates) in &mut chatter {
         for (k, name) in ["path-angle rate", "turn rate", "acceleration"]
