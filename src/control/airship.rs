@@ -64,15 +64,9 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 /// and 44 of them to success (`docs/control.md`).
 pub const AIRSHIP_LAYER_S: f64 = 0.1;
 
-/// `D = diag(u_max)`: the largest magnitude of each actuator rate limit (4.62).
+/// `D = diag(u_max)` (4.62, [`crate::model::airship::ActuatorLimits::rate_magnitudes`]).
 fn rate_scale(model: &Airship) -> Vector3<f64> {
-    let l = model.limits();
-    let m = |i: crate::ir::Interval| i.min.abs().max(i.max.abs());
-    Vector3::new(
-        m(l.thrust_rate_n_per_s),
-        m(l.bank_rate_radps),
-        m(l.attack_rate_radps),
-    )
+    Vector3::from(model.limits().rate_magnitudes())
 }
 
 /// The smooth step's cap `c = 1 / (tau lambda_max(D P33 D))` (module doc), `P33` the actuator

@@ -197,6 +197,13 @@ impl Envelope {
         }
     }
 
+    /// Whether the envelope holds the path angle at zero: a planar mission (no vertical
+    /// limits), flown at one altitude its law does not correct.
+    pub fn is_planar(&self) -> bool {
+        let (lo, hi) = self.path_angle_rad;
+        hi <= lo
+    }
+
     /// `u` clamped to `rate` and to the barrier of `bound` at `value` (also used for the
     /// airship's actuator states).
     pub(crate) fn clamp(rate: (f64, f64), bound: (f64, f64), value: f64, u: f64) -> f64 {

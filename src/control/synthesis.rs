@@ -114,12 +114,7 @@ pub fn airship_wind_bound(mission: &Mission) -> f64 {
 /// `u_max` of the airship's virtual controls (T', sigma', alpha'): the largest magnitude of
 /// each actuator rate limit (thesis 4.62).
 pub fn airship_u_max(ir: &crate::ir::Airship) -> [f64; 3] {
-    let m = |i: crate::ir::Interval| i.min.abs().max(i.max.abs());
-    [
-        m(ir.thrust_rate_n_per_s),
-        m(ir.bank_rate_radps),
-        m(ir.attack_rate_radps),
-    ]
+    crate::model::airship::ActuatorLimits::of(ir).rate_magnitudes()
 }
 
 /// Where the airship law is linearised: the mission's first operating point, else level flight

@@ -180,6 +180,31 @@ pub struct ActuatorLimits {
     pub attack_rate_radps: Interval,
 }
 
+impl ActuatorLimits {
+    /// The actuator ranges and rate limits of a checked mission's airship.
+    pub fn of(ir: &ir::Airship) -> Self {
+        ActuatorLimits {
+            thrust_n: ir.thrust_n,
+            thrust_rate_n_per_s: ir.thrust_rate_n_per_s,
+            bank_rad: ir.bank_rad,
+            bank_rate_radps: ir.bank_rate_radps,
+            attack_rad: ir.attack_rad,
+            attack_rate_radps: ir.attack_rate_radps,
+        }
+    }
+
+    /// `u_max` of the virtual controls (T', sigma', alpha'): the largest magnitude of each
+    /// actuator rate limit (thesis 4.62).
+    pub fn rate_magnitudes(&self) -> [f64; 3] {
+        let m = |i: ir::Interval| i.min.abs().max(i.max.abs());
+        [
+            m(self.thrust_rate_n_per_s),
+            m(self.bank_rate_radps),
+            m(self.attack_rate_radps),
+        ]
+    }
+}
+
 /// The airship model. Build it with [`Airship::new`] (sea-level density, default aerodynamics)
 /// or [`Airship::with_aero`]; the constants of the equations are precomputed there.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -262,14 +287,7 @@ impl Airship {
 
     /// The airship of a checked mission with the given density and aerodynamic constants.
     pub fn with_aero(ir: &ir::Airship, aero: AeroParams) -> Self {
-        let limits = ActuatorLimits {
-            thrust_n: ir.thrust_n,
-            thrust_rate_n_per_s: ir.thrust_rate_n_per_s,
-            bank_rad: ir.bank_rad,
-            bank_rate_radps: ir.bank_rate_radps,
-            attack_rad: ir.attack_rad,
-            attack_rate_radps: ir.attack_rate_radps,
-        };
+        let limits = ActuatorLimits::of(ir);
         let rho = aero.air_density_kg_m3;
         let m = ir.mass_kg;
         let vol = ir.volume_m3;

@@ -23,9 +23,8 @@ pub const LOITER_CLOCK_RATE: (f64, f64) = (1.0, 2.0);
 /// the reference's ground velocity `v_r`, kept within [`LOITER_CLOCK_RATE`]: never slower than
 /// mission time, so a loiter takes no longer than planned (a vehicle behind catches up, as on a
 /// leg: corpus seed 2470084 ran 10 s further past its endurance with a clock slowed to half).
-/// It is never so fast
-/// that the loiter (`left_s` of reference time left) would end before the dwell (`dwell_left_s`
-/// of mission time left).
+/// It is never so fast that the loiter (`left_s` of reference time left) would end before the
+/// dwell (`dwell_left_s` of mission time left).
 pub fn rate(r: &Reference, at: &Vector3<f64>, left_s: f64, dwell_left_s: f64) -> f64 {
     let v = r.ground_velocity_mps;
     let speed = v.norm();

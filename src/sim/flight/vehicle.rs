@@ -201,7 +201,7 @@ impl Vehicle {
             // correct: the virtual vehicle keeps it, and the autopilot brings the quadrotor
             // back to it. Reset to the measured altitude at each re-plan, the same seed was
             // pushed up 5 m by a vertical gust, a re-plan at a time, and stayed there.
-            if hi <= lo {
+            if law.envelope.is_planar() {
                 virtual_x[2] = z;
             }
         }
@@ -259,9 +259,8 @@ impl Vehicle {
                 // A planar mission's virtual vehicle keeps the plan's altitude (as in
                 // `reset_virtual`): it is not carried by the vertical wind, which is the
                 // autopilot's to reject (its drag feed-forward still knows it).
-                let (lo, hi) = law.envelope.path_angle_rad;
                 let mut carried = known;
-                if hi <= lo {
+                if law.envelope.is_planar() {
                     carried.z = 0.0;
                 }
                 let quad_reference = match command {
