@@ -10,7 +10,10 @@
 //! [`TURN_SHARE`] of the turn-rate limit. Of the two circles tangent to the track (left and
 //! right), the one that keeps the obstacles' clearance is flown (else a circle through the
 //! point with its centre in another direction; the one farther from them when none does, and
-//! the report's clearance then says so). When the airspeed cannot beat the wind there is no
+//! the report's clearance then says so). A circle that keeps the clearance plus the
+//! supervision's position tolerance (the tracking error the supervisor lets pass on a leg) is
+//! preferred to one that keeps the clearance alone: on generated point-mass missions the
+//! vehicle flew 3-6 m off circles that grazed the clearance, into the structure. When the airspeed cannot beat the wind there is no
 //! ground-fixed loiter: the vehicle circles in the air mass for the dwell ([`in_air_mass`]).
 //!
 //! Geometry, for a ground circle of radius `r` and unit tangent `t(theta)` at the angle `theta`
@@ -121,10 +124,14 @@ pub fn plan(
             .map(|k| k.least_clearance(&mission.obstacles))
             .collect();
         let turn = |k: &Circle| k.tangent().angle(&track);
-        let clear = (0..candidates.len())
-            .filter(|&i| clearance[i] >= mission.obstacles.clearance_m)
-            .min_by(|&i, &j| turn(&candidates[i]).total_cmp(&turn(&candidates[j])));
-        let i = clear.unwrap_or_else(|| {
+        // The least turn among the circles that keep the clearance plus `margin_m`.
+        let clear = |margin_m: f64| {
+            (0..candidates.len())
+                .filter(|&i| clearance[i] >= mission.obstacles.clearance_m + margin_m)
+                .min_by(|&i, &j| turn(&candidates[i]).total_cmp(&turn(&candidates[j])))
+        };
+        let allowance = mission.supervision.position_tolerance_m;
+        let i = clear(allowance).or_else(|| clear(0.0)).unwrap_or_else(|| {
             (0..candidates.len())
                 .max_by(|&i, &j| clearance[i].total_cmp(&clearance[j]))
                 .unwrap_or(0)

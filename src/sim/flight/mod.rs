@@ -14,9 +14,12 @@
 //!   overshot it: the point is handed to the next one (3.3.3). The last point of a tour (the
 //!   base, or the last waypoint) is never handed on, nor is an inspection point: the vehicle
 //!   comes back to it (ours: an inspection point handed on is not inspected).
-//! - Dwell is flown: a quadrotor hovers on the point, the other kinds fly the plan's loiter
-//!   (`plan::loiter`, a ground-fixed circle; re-planned from the arrival when the vehicle comes
-//!   in on another heading, [`reentry`]).
+//! - Dwell is flown: a quadrotor hovers on the point; a point mass holds station into the
+//!   wind when its airspeed range allows ([`station`]: its leg is re-planned to arrive so);
+//!   otherwise the vehicle flies the plan's loiter (`plan::loiter`, a ground-fixed circle),
+//!   a point mass's re-planned from its arrival in the measured wind, an airship's when it
+//!   comes in on another heading ([`reentry`]). A vehicle that dwells flies the leg's
+//!   reference to its end before the point counts as reached.
 //! - A leg the plan starts with a yaw on the spot (`plan::hover`) is flown so when the vehicle
 //!   is on its start point: it holds the point while it yaws ([`hover`]). After a point it
 //!   did not reach (before its dwell), the yaw is skipped and the leg flown from where the
@@ -25,6 +28,7 @@
 mod hover;
 mod loiter_clock;
 pub mod reference;
+mod station;
 pub mod supervisor;
 pub mod vehicle;
 
@@ -315,9 +319,10 @@ mod reentry_tests {
     use crate::plan::loiter;
     use nalgebra::Vector3;
 
-    /// A vehicle arriving on the loiter's entry flies the planned loiter; one arriving the
-    /// other way round gets a loiter entered along its own track (no obstacles: the circle
-    /// tangent to the track), of the planned loiter's whole orbits.
+    /// A vehicle arriving on the loiter's entry flies the planned loiter, unless it re-plans at
+    /// every arrival; one arriving the other way round gets a loiter entered along its own
+    /// track (no obstacles: the circle tangent to the track), of the planned loiter's whole
+    /// orbits.
     #[test]
     fn a_loiter_is_replanned_only_for_an_arrival_on_another_heading() {
         // The example's point mass with the limits of `plan::loiter`'s tests: 4 m/s, 30 deg/s
@@ -341,10 +346,15 @@ mod reentry_tests {
         let planned = l.trajectory(&point);
         let entry = planned.samples[0].heading_rad;
         let near = at(entry + 0.9 * LOITER_REENTRY_RAD);
-        assert!(reentry(&mission, &l, &planned, &point, &near, w).is_none());
+        assert!(reentry(&mission, &l, &planned, &point, &near, w, false).is_none());
+        // At every arrival (a point mass): re-planned in the wind measured there.
+        let measured = Vector3::new(0.2, -0.3, 0.0);
+        let (_, wind) =
+            reentry(&mission, &l, &planned, &point, &near, measured, true).expect("re-planned");
+        assert_eq!(wind, measured);
         let reversed = at(entry + std::f64::consts::PI);
         let (again, wind) =
-            reentry(&mission, &l, &planned, &point, &reversed, w).expect("re-planned");
+            reentry(&mission, &l, &planned, &point, &reversed, w, false).expect("re-planned");
         assert_eq!(wind, w);
         let first = again.samples[0];
         assert!((first.position_m - point).norm() < 1e-9);
@@ -680,13 +690,21 @@ pub const LOITER_REENTRY_RAD: f64 = std::f64::consts::FRAC_PI_4;
 
 /// The loiter re-planned from the measured arrival `arrived` in the measured wind `w`
 /// (`plan::loiter::plan`, the planner's own choice of circle: tangent to the track where the
-/// clearance allows), when the vehicle arrives heading more than [`LOITER_REENTRY_RAD`] from
-/// the planned loiter's entry (`planned`, of `l`): its trajectory and wind. `None`: the planned
-/// one is flown. The plan's loiter assumes an arrival on the point's configuration; a vehicle
-/// that reached the point within the tolerance on another heading (after re-plans, a loop)
-/// fell behind a reference that set off elsewhere at the loiter's airspeed, and cut through
-/// the structure catching up (corpus seeds 2380085, 2400006: 10-25 m off the circle, inside
-/// the deck and the tower).
+/// clearance allows): its trajectory and wind. `None`: the planned one (`planned`, of `l`) is
+/// flown. It is re-planned at `every_arrival` (a point mass), else when the vehicle arrives
+/// heading more than [`LOITER_REENTRY_RAD`] from the planned loiter's entry (an airship).
+///
+/// The plan's loiter assumes an arrival on the point's configuration, in the forecast at the
+/// mission's start. A vehicle that reached the point on another heading (after re-plans, a
+/// loop) fell behind a reference that set off elsewhere at the loiter's airspeed, and cut
+/// through the structure catching up (corpus seeds 2380085, 2400006: 10-25 m off the circle,
+/// inside the deck and the tower). A point mass that came after the forecast's wind had
+/// changed flew a loiter planned in 3.2 m/s in 0.9 m/s: its reference ran at 7 m/s over the
+/// ground, the vehicle at 4.9 at most, never caught up, and cut into the abutment (2490028).
+/// Re-planning every airship loiter on arrival was measured worse (43 of the 48 airship
+/// surveys of seeds 2310000, 2420000 and 2460000 flew, against 48): their loiters are planned
+/// for the point's speed, and a re-plan at the arrival's speed made tours longer than their
+/// endurance.
 fn reentry(
     mission: &Mission,
     l: &loiter::Loiter,
@@ -694,9 +712,11 @@ fn reentry(
     point: &Vector3<f64>,
     arrived: &Configuration,
     w: Vector3<f64>,
+    every_arrival: bool,
 ) -> Option<(crate::plan::Trajectory, Vector3<f64>)> {
     let entry = planned.samples.first()?.heading_rad;
-    if crate::control::rclf::wrap_angle(arrived.heading_rad - entry).abs() <= LOITER_REENTRY_RAD {
+    let off = crate::control::rclf::wrap_angle(arrived.heading_rad - entry).abs();
+    if !every_arrival && off <= LOITER_REENTRY_RAD {
         return None;
     }
     let dwell_s = l.duration_s;
@@ -825,6 +845,30 @@ fn fly_tour(
         };
         let mut previous_gate: Option<f64> = None;
         let acquires = hovers && target_node.role == NodeRole::Inspect;
+        // A vehicle that cannot hover and dwells at the point (station kept, or a loiter) flies
+        // the leg's reference to its end before the point counts as reached, as a hovering
+        // vehicle does: the dwell starts from the configuration the leg arrives in, not from
+        // wherever the vehicle entered the tolerance (corpus seed 2480085 entered it 1.5 m
+        // from a tower, still turning, 47 degrees from its arrival heading).
+        let dwells_flying =
+            !hovers && target_node.role == NodeRole::Inspect && target_node.dwell_s > 0.0;
+        let to_end = acquires || dwells_flying;
+        // A point mass that can hold station at the point arrives into the wind ([`station`]).
+        let station_point = dwells_flying && matches!(mission.vehicle.kind, VehicleKind::PointMass);
+        if station_point {
+            let measured = ctx.measure(&v, t);
+            let w = ctx.truth.truth(t, &measured.position_m);
+            let goal = station::goal(&mission.limits, &target.position_m, &w);
+            if let Some(trajectory) = goal.and_then(|g| replan(mission, &measured.config, &g, w)) {
+                let adopted = Adopted {
+                    kind: UpdateKind::Periodic,
+                    t,
+                    from: &measured.config,
+                    wind: w,
+                };
+                adopted.adopt(ctx, &mut v, &mut supervisor, &mut reference, trajectory);
+            }
+        }
         let outcome = loop {
             let measured = ctx.measure(&v, t);
             let offset = measured.position_m - target.position_m;
@@ -835,8 +879,8 @@ fn fly_tour(
             let off_reference = (measured.position_m - rp).norm() > tol;
             // A hovering vehicle at an inspection point flies its reference to the end (it
             // stops there) before it acquires the point: no jump from a moving reference to a
-            // hold while it still approaches.
-            if distance <= tol && (!acquires || t + 1e-9 >= reference.end_s()) {
+            // hold while it still approaches. So does a vehicle that dwells flying.
+            if distance <= tol && (!to_end || t + 1e-9 >= reference.end_s()) {
                 break (PointOutcome::Reached, distance);
             }
             // Near a point it acquires, off its reference or at its end, a hovering vehicle
@@ -879,12 +923,14 @@ fn fly_tour(
                     target.position_m,
                     arrival.heading_rad,
                 )
+            } else if station_point {
+                station::goal(&mission.limits, &target.position_m, &w).unwrap_or(target)
             } else {
                 target
             };
             // Within the tolerance of a point it acquires, the vehicle is on its final approach:
             // it flies the reference to its end without updates (the thesis counts it reached).
-            let due = if acquires && distance <= tol {
+            let due = if to_end && distance <= tol {
                 None
             } else {
                 supervisor.due(t, (measured.position_m - rp).norm(), || {
@@ -1040,9 +1086,12 @@ fn fly_tour(
             let until = t + target_node.dwell_s;
             let measured = ctx.measure(&v, t);
             let w = ctx.truth.truth(t, &measured.position_m);
-            // A vehicle that cannot hover flies the plan's loiter (`plan::loiter`); where the
-            // plan has none (its airspeed cannot beat the forecast), it circles in the air mass.
-            let circle = (!hovers).then(|| match &target_node.loiter {
+            // A vehicle that cannot hover holds station into the wind where it can
+            // ([`station`]), else flies the plan's loiter (`plan::loiter`); where the plan has
+            // none (its airspeed cannot beat the forecast), it circles in the air mass.
+            let keeps_station = matches!(mission.vehicle.kind, VehicleKind::PointMass)
+                && station::holds(&mission.limits, &w);
+            let circle = (!hovers && !keeps_station).then(|| match &target_node.loiter {
                 Some(l) => {
                     let planned = l.trajectory(&target.position_m);
                     let again = reentry(
@@ -1052,6 +1101,7 @@ fn fly_tour(
                         &target.position_m,
                         &measured.config,
                         w,
+                        matches!(mission.vehicle.kind, VehicleKind::PointMass),
                     );
                     let (trajectory, wind_mps) = again.unwrap_or((planned, l.wind_mps));
                     PathReference {
@@ -1088,6 +1138,10 @@ fn fly_tour(
                 )?;
                 farthest = held.farthest_m;
                 heading_error = Some(held.heading_error_rad);
+            }
+            if keeps_station {
+                let point = target.position_m;
+                farthest = station::hold(ctx, &mut v, k, &mut t, point, target_node.dwell_s, w)?;
             }
             // The loiter's own clock ([`loiter_clock`]): it starts with the dwell.
             let dwell_end = t + target_node.dwell_s;
@@ -1187,5 +1241,32 @@ mod planar_tests {
         // carried by the measured vertical wind took the quadrotor 1.5 m up.
         assert!(highest < 0.1, "{highest} m off the plan's altitude");
         assert!(flight.report.success);
+    }
+}
+
+#[cfg(test)]
+mod station_tests {
+    use crate::wind::WindField;
+
+    /// A point mass in a wind within its airspeed range holds station at its points by a pier
+    /// (`station`): its loiters there would be circles of 22 m radius, through the pier.
+    #[test]
+    fn a_point_mass_holds_station_by_a_pier() {
+        let mission = crate::check_source(include_str!("testdata/station.mission"))
+            .mission
+            .expect("the mission checks");
+        let plan = crate::plan::compile(&mission).expect("it plans");
+        let flight = super::fly(&mission, &plan, &WindField::new(&mission.wind)).expect("it flies");
+        let report = &flight.report;
+        assert!(report.success, "{report:?}");
+        let points = &report.tours[0].points;
+        assert_eq!(points.len(), 2);
+        for p in points {
+            let farthest = p.dwell_farthest_m.expect("a dwell");
+            // Held to 0.07-0.13 m in the steady wind; a loiter's farthest is its diameter.
+            assert!(farthest < 0.5, "{}: {farthest} m", p.name);
+        }
+        let clearance = report.min_clearance_m.expect("an obstacle");
+        assert!(clearance >= mission.obstacles.clearance_m, "{clearance} m");
     }
 }
