@@ -745,6 +745,20 @@ fn clear_circle(
     clear.then_some(trajectory)
 }
 
+/// The wind `w` measured at `at` carried to `to` by the forecast's Venturi regions (their
+/// factors' ratio): what a vehicle expects at a point from what it measures on the way. A
+/// point mass approaching a point under a deck measured 1.11 m/s outside it, too little to
+/// hold station, and met 1.37 m/s there (seed 2480073): its leg had not been re-planned to
+/// arrive into the wind, and the hold began with a 110-degree turn that took it 4.8 m off.
+fn venturi_scaled(
+    forecast: &WindField,
+    w: Vector3<f64>,
+    at: &Vector3<f64>,
+    to: &Vector3<f64>,
+) -> Vector3<f64> {
+    w * (forecast.venturi_factor(to) / forecast.venturi_factor(at))
+}
+
 /// Per-tour counters.
 #[derive(Default)]
 struct TourCount {
@@ -858,7 +872,9 @@ fn fly_tour(
         if station_point {
             let measured = ctx.measure(&v, t);
             let w = ctx.truth.truth(t, &measured.position_m);
-            let goal = station::goal(&mission.limits, &target.position_m, &w);
+            let at_point =
+                venturi_scaled(ctx.forecast, w, &measured.position_m, &target.position_m);
+            let goal = station::goal(&mission.limits, &target.position_m, &at_point);
             if let Some(trajectory) = goal.and_then(|g| replan(mission, &measured.config, &g, w)) {
                 let adopted = Adopted {
                     kind: UpdateKind::Periodic,
@@ -924,7 +940,9 @@ fn fly_tour(
                     arrival.heading_rad,
                 )
             } else if station_point {
-                station::goal(&mission.limits, &target.position_m, &w).unwrap_or(target)
+                let at_point =
+                    venturi_scaled(ctx.forecast, w, &measured.position_m, &target.position_m);
+                station::goal(&mission.limits, &target.position_m, &at_point).unwrap_or(target)
             } else {
                 target
             };
@@ -1089,8 +1107,10 @@ fn fly_tour(
             // A vehicle that cannot hover holds station into the wind where it can
             // ([`station`]), else flies the plan's loiter (`plan::loiter`); where the plan has
             // none (its airspeed cannot beat the forecast), it circles in the air mass.
+            let at_point =
+                venturi_scaled(ctx.forecast, w, &measured.position_m, &target.position_m);
             let keeps_station = matches!(mission.vehicle.kind, VehicleKind::PointMass)
-                && station::holds(&mission.limits, &w);
+                && station::holds(&mission.limits, &at_point);
             let circle = (!hovers && !keeps_station).then(|| match &target_node.loiter {
                 Some(l) => {
                     let planned = l.trajectory(&target.position_m);
@@ -1240,6 +1260,34 @@ mod planar_tests {
         // The autopilot's altitude loop holds the 0.7 m/s updraft to 5 mm; a virtual vehicle
         // carried by the measured vertical wind took the quadrotor 1.5 m up.
         assert!(highest < 0.1, "{highest} m off the plan's altitude");
+        assert!(flight.report.success);
+    }
+}
+
+#[cfg(test)]
+mod planar_point_mass_tests {
+    use crate::wind::WindField;
+
+    /// A planar point mass holds its altitude in an updraft: its model has no path angle to
+    /// correct it with (`vehicle`, the point mass's step).
+    #[test]
+    fn a_planar_point_mass_keeps_its_altitude_in_an_updraft() {
+        let mission = crate::check_source(include_str!("testdata/planar-updraft.mission"))
+            .mission
+            .expect("the mission checks");
+        assert!(mission.limits.vertical.is_none(), "a planar mission");
+        let plan = crate::plan::compile(&mission).expect("it plans");
+        let flight = super::fly(&mission, &plan, &WindField::new(&mission.wind)).expect("it flies");
+        let highest = flight
+            .record
+            .samples
+            .iter()
+            .map(|s| (s.position_m.z - 8.0).abs())
+            .fold(0.0, f64::max);
+        // Exactly level (the vertical wind is not applied, nothing else moves it vertically;
+        // 1e-9 m for rounding). Carried by the 0.5 m/s updraft it rose 15 m and never came
+        // back to its base.
+        assert!(highest < 1e-9, "{highest} m off the plan's altitude");
         assert!(flight.report.success);
     }
 }

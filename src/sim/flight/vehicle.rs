@@ -237,12 +237,18 @@ impl Vehicle {
                     .control(x, &reference, &known)
                     .map_or(SVector::zeros(), |o| o.control);
                 let held = model.saturate(u);
+                // A planar mission's point mass holds its altitude: its model has no path angle
+                // to correct it with, so the vertical wind is its altitude hold's to reject, as
+                // the quadrotor's autopilot does. Carried by it, seed 2410038 rose 8 m in a
+                // 0.35 m/s updraft during a dwell, stayed there, and flew into the deck.
+                let planar = law.envelope.is_planar();
                 let f = |s: f64, y: &SVector<f64, 6>| {
-                    model.derivative(
-                        y,
-                        &held,
-                        &field.truth_sample(s, &Vector3::new(y[0], y[1], y[2])),
-                    )
+                    let mut w = field.truth_sample(s, &Vector3::new(y[0], y[1], y[2]));
+                    if planar {
+                        w.velocity_mps.z = 0.0;
+                        w.rate_mps2.z = 0.0;
+                    }
+                    model.derivative(y, &held, &w)
                 };
                 let k1 = f(t, x);
                 *x = rk4_step_from(&f, t, x, &k1, dt);
