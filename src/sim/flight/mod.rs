@@ -1236,8 +1236,30 @@ fn fly_tour(
 }
 
 #[cfg(test)]
-mod planar_tests {
+mod testdata_flights {
+    use super::Flight;
+    use crate::ir::Mission;
     use crate::wind::WindField;
+
+    /// Checks, plans and flies a mission of `testdata/` in its own forecast.
+    fn fly(source: &str) -> (Mission, Flight) {
+        let mission = crate::check_source(source)
+            .mission
+            .expect("the mission checks");
+        let plan = crate::plan::compile(&mission).expect("it plans");
+        let flight = super::fly(&mission, &plan, &WindField::new(&mission.wind)).expect("it flies");
+        (mission, flight)
+    }
+
+    /// The farthest the flight's recorded samples were from the altitude `z_m`, m.
+    fn farthest_off(flight: &Flight, z_m: f64) -> f64 {
+        flight
+            .record
+            .samples
+            .iter()
+            .map(|s| (s.position_m.z - z_m).abs())
+            .fold(0.0, f64::max)
+    }
 
     /// A planar mission's law does not correct the altitude, so its virtual vehicle keeps the
     /// plan's: before, it rose with the vertical wind the estimate measured, and was reset to the
@@ -1245,66 +1267,34 @@ mod planar_tests {
     /// flew 5 m above its points and missed them).
     #[test]
     fn a_planar_quadrotor_keeps_its_altitude_in_a_vertical_gust() {
-        let mission = crate::check_source(include_str!("testdata/planar-gust.mission"))
-            .mission
-            .expect("the mission checks");
+        let (mission, flight) = fly(include_str!("testdata/planar-gust.mission"));
         assert!(mission.limits.vertical.is_none(), "a planar mission");
-        let plan = crate::plan::compile(&mission).expect("it plans");
-        let flight = super::fly(&mission, &plan, &WindField::new(&mission.wind)).expect("it flies");
-        let highest = flight
-            .record
-            .samples
-            .iter()
-            .map(|s| (s.position_m.z - 6.0).abs())
-            .fold(0.0, f64::max);
+        let highest = farthest_off(&flight, 6.0);
         // The autopilot's altitude loop holds the 0.7 m/s updraft to 5 mm; a virtual vehicle
         // carried by the measured vertical wind took the quadrotor 1.5 m up.
         assert!(highest < 0.1, "{highest} m off the plan's altitude");
         assert!(flight.report.success);
     }
-}
-
-#[cfg(test)]
-mod planar_point_mass_tests {
-    use crate::wind::WindField;
 
     /// A planar point mass holds its altitude in an updraft: its model has no path angle to
     /// correct it with (`vehicle`, the point mass's step).
     #[test]
     fn a_planar_point_mass_keeps_its_altitude_in_an_updraft() {
-        let mission = crate::check_source(include_str!("testdata/planar-updraft.mission"))
-            .mission
-            .expect("the mission checks");
+        let (mission, flight) = fly(include_str!("testdata/planar-updraft.mission"));
         assert!(mission.limits.vertical.is_none(), "a planar mission");
-        let plan = crate::plan::compile(&mission).expect("it plans");
-        let flight = super::fly(&mission, &plan, &WindField::new(&mission.wind)).expect("it flies");
-        let highest = flight
-            .record
-            .samples
-            .iter()
-            .map(|s| (s.position_m.z - 8.0).abs())
-            .fold(0.0, f64::max);
+        let highest = farthest_off(&flight, 8.0);
         // Exactly level (the vertical wind is not applied, nothing else moves it vertically;
         // 1e-9 m for rounding). Carried by the 0.5 m/s updraft it rose 15 m and never came
         // back to its base.
         assert!(highest < 1e-9, "{highest} m off the plan's altitude");
         assert!(flight.report.success);
     }
-}
-
-#[cfg(test)]
-mod station_tests {
-    use crate::wind::WindField;
 
     /// A point mass in a wind within its airspeed range holds station at its points by a pier
     /// (`station`): its loiters there would be circles of 22 m radius, through the pier.
     #[test]
     fn a_point_mass_holds_station_by_a_pier() {
-        let mission = crate::check_source(include_str!("testdata/station.mission"))
-            .mission
-            .expect("the mission checks");
-        let plan = crate::plan::compile(&mission).expect("it plans");
-        let flight = super::fly(&mission, &plan, &WindField::new(&mission.wind)).expect("it flies");
+        let (mission, flight) = fly(include_str!("testdata/station.mission"));
         let report = &flight.report;
         assert!(report.success, "{report:?}");
         let points = &report.tours[0].points;

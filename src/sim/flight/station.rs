@@ -38,7 +38,10 @@ pub fn holds(limits: &Limits, w: &Vector3<f64>) -> bool {
 /// The configuration that holds station at `point` in the wind `w`: level, into the horizontal
 /// wind at its speed (kept within the limits). It is what the legs to a point where the vehicle
 /// will hold station are re-planned to, so that it arrives into the wind, slowing to a stop
-/// over the ground, not across the wind at the point's speed with a turn still to make.
+/// over the ground, not across the wind at the point's speed with a turn still to make. Within
+/// the band it is `plan::hover::hover_config`'s stop; outside it (a gust) that one frees the
+/// heading at `V_min`, where this one stays into the wind at a clamped speed, so the hold's
+/// reference does not jump.
 pub fn config(limits: &Limits, point: &Vector3<f64>, w: &Vector3<f64>) -> Configuration {
     Configuration {
         position_m: *point,
