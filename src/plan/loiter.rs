@@ -13,8 +13,9 @@
 //! the report's clearance then says so). A circle that keeps the clearance plus the
 //! supervision's position tolerance (the tracking error the supervisor lets pass on a leg) is
 //! preferred to one that keeps the clearance alone: on generated point-mass missions the
-//! vehicle flew 3-6 m off circles that grazed the clearance, into the structure. When the airspeed cannot beat the wind there is no
-//! ground-fixed loiter: the vehicle circles in the air mass for the dwell ([`in_air_mass`]).
+//! vehicle flew 3-6 m off circles that grazed the clearance, into the structure. When the
+//! airspeed cannot beat the wind there is no ground-fixed loiter: the vehicle circles in the air
+//! mass for the dwell ([`in_air_mass`]).
 //!
 //! Geometry, for a ground circle of radius `r` and unit tangent `t(theta)` at the angle `theta`
 //! about its centre: the ground speed `s` with air speed `V` solves `|s t - w| = V`,

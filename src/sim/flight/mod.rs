@@ -467,6 +467,15 @@ impl Context<'_> {
         w
     }
 
+    /// The wind `w` measured at `at` carried to `to` by the forecast's Venturi regions (their
+    /// factors' ratio): what a vehicle expects at a point from what it measures on the way. A
+    /// point mass approaching a point under a deck measured 1.11 m/s outside it, too little to
+    /// hold station, and met 1.37 m/s there (seed 2480073): its leg had not been re-planned to
+    /// arrive into the wind, and the hold began with a 110-degree turn that took it 4.8 m off.
+    fn carried(&self, w: Vector3<f64>, at: &Vector3<f64>, to: &Vector3<f64>) -> Vector3<f64> {
+        w * (self.forecast.venturi_factor(to) / self.forecast.venturi_factor(at))
+    }
+
     fn measure(&self, v: &Vehicle, t: f64) -> Measured {
         let p = v.position();
         v.measure(self.truth.truth(t, &p), self.mission.limits.speed_mps.min)
@@ -745,20 +754,6 @@ fn clear_circle(
     clear.then_some(trajectory)
 }
 
-/// The wind `w` measured at `at` carried to `to` by the forecast's Venturi regions (their
-/// factors' ratio): what a vehicle expects at a point from what it measures on the way. A
-/// point mass approaching a point under a deck measured 1.11 m/s outside it, too little to
-/// hold station, and met 1.37 m/s there (seed 2480073): its leg had not been re-planned to
-/// arrive into the wind, and the hold began with a 110-degree turn that took it 4.8 m off.
-fn venturi_scaled(
-    forecast: &WindField,
-    w: Vector3<f64>,
-    at: &Vector3<f64>,
-    to: &Vector3<f64>,
-) -> Vector3<f64> {
-    w * (forecast.venturi_factor(to) / forecast.venturi_factor(at))
-}
-
 /// Per-tour counters.
 #[derive(Default)]
 struct TourCount {
@@ -790,6 +785,9 @@ fn fly_tour(
     let mut count = TourCount::default();
     let mut points = Vec::new();
     let hovers = crate::plan::hover::hovers(mission);
+    // Station keeping and loiters re-planned at every arrival are the point mass's ([`station`],
+    // [`reentry`]).
+    let point_mass = matches!(mission.vehicle.kind, VehicleKind::PointMass);
     let stops = plan.stops();
     let mut j = 0;
     // Whether the vehicle is on the leg's start point (the base at first).
@@ -868,12 +866,11 @@ fn fly_tour(
             !hovers && target_node.role == NodeRole::Inspect && target_node.dwell_s > 0.0;
         let to_end = acquires || dwells_flying;
         // A point mass that can hold station at the point arrives into the wind ([`station`]).
-        let station_point = dwells_flying && matches!(mission.vehicle.kind, VehicleKind::PointMass);
+        let station_point = dwells_flying && point_mass;
         if station_point {
             let measured = ctx.measure(&v, t);
             let w = ctx.truth.truth(t, &measured.position_m);
-            let at_point =
-                venturi_scaled(ctx.forecast, w, &measured.position_m, &target.position_m);
+            let at_point = ctx.carried(w, &measured.position_m, &target.position_m);
             let goal = station::goal(&mission.limits, &target.position_m, &at_point);
             if let Some(trajectory) = goal.and_then(|g| replan(mission, &measured.config, &g, w)) {
                 let adopted = Adopted {
@@ -940,8 +937,7 @@ fn fly_tour(
                     arrival.heading_rad,
                 )
             } else if station_point {
-                let at_point =
-                    venturi_scaled(ctx.forecast, w, &measured.position_m, &target.position_m);
+                let at_point = ctx.carried(w, &measured.position_m, &target.position_m);
                 station::goal(&mission.limits, &target.position_m, &at_point).unwrap_or(target)
             } else {
                 target
@@ -1107,10 +1103,8 @@ fn fly_tour(
             // A vehicle that cannot hover holds station into the wind where it can
             // ([`station`]), else flies the plan's loiter (`plan::loiter`); where the plan has
             // none (its airspeed cannot beat the forecast), it circles in the air mass.
-            let at_point =
-                venturi_scaled(ctx.forecast, w, &measured.position_m, &target.position_m);
-            let keeps_station = matches!(mission.vehicle.kind, VehicleKind::PointMass)
-                && station::holds(&mission.limits, &at_point);
+            let at_point = ctx.carried(w, &measured.position_m, &target.position_m);
+            let keeps_station = point_mass && station::holds(&mission.limits, &at_point);
             let circle = (!hovers && !keeps_station).then(|| match &target_node.loiter {
                 Some(l) => {
                     let planned = l.trajectory(&target.position_m);
@@ -1121,7 +1115,7 @@ fn fly_tour(
                         &target.position_m,
                         &measured.config,
                         w,
-                        matches!(mission.vehicle.kind, VehicleKind::PointMass),
+                        point_mass,
                     );
                     let (trajectory, wind_mps) = again.unwrap_or((planned, l.wind_mps));
                     PathReference {
