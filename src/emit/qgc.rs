@@ -8,7 +8,8 @@
 //!    trajectory decimated so that the straight lines between waypoints stay within
 //!    [`super::tour::tolerance_m`] of the planned samples); the sample's heading is its yaw;
 //! 3. at an inspection point with a dwell, its waypoint and then `MAV_CMD_NAV_LOITER_TIME` (19)
-//!    for the dwell (the waypoint carries the point's heading, which the loiter keeps);
+//!    for the dwell (the waypoint carries the point's heading, which the loiter keeps), except
+//!    for a dwell flown as a pass (`plan::loiter::for_node`);
 //! 4. a tour that ends at the base (inspection missions) ends with
 //!    `MAV_CMD_NAV_RETURN_TO_LAUNCH` (20) in place of the base's waypoint; a waypoint mission
 //!    ends at its last waypoint (its plan has no return).
@@ -176,7 +177,7 @@ fn tour_file(plan: &Plan, mission: &Mission, flight: &Flight, tour: &Tour) -> Pl
             [0.0, 0.0, 0.0, compass_deg(stop.heading_rad), lat, lon, alt],
             altitude,
         );
-        if let Some(n) = node.filter(|n| n.dwell_s > 0.0) {
+        if let Some(n) = node.filter(|n| n.dwell_s > 0.0 && !n.passes()) {
             push(
                 MAV_CMD_NAV_LOITER_TIME,
                 MAV_FRAME_GLOBAL_RELATIVE_ALT,

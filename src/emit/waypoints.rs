@@ -12,7 +12,8 @@
 //! 2. `NAV_WAYPOINT` (16) at each waypoint, param 4 its compass heading;
 //! 3. at an inspection point, after its waypoint: `CONDITION_YAW` (115) to the point's heading
 //!    (absolute, shortest direction, at the plan's yaw rate on the spot), then
-//!    `NAV_LOITER_TIME` (19) for its dwell at the same place when it has one;
+//!    `NAV_LOITER_TIME` (19) for its dwell at the same place when it has one (and it is not
+//!    flown as a pass, `plan::loiter::for_node`);
 //! 4. an inspection tour ends with `NAV_RETURN_TO_LAUNCH` (20) in place of the base's waypoint;
 //!    a waypoint mission (no return planned) with `NAV_LAND` (21) at its last waypoint.
 //!
@@ -151,7 +152,7 @@ fn tour_file(
                 MAV_CMD_CONDITION_YAW,
                 [yaw, yaw_rate_degps, 0.0, 0.0, 0.0, 0.0, 0.0],
             )?;
-            if n.dwell_s > 0.0 {
+            if n.dwell_s > 0.0 && !n.passes() {
                 lines.at(
                     MAV_CMD_NAV_LOITER_TIME,
                     [n.dwell_s, 0.0, 0.0, 0.0],

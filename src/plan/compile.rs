@@ -140,10 +140,15 @@ pub struct PlanNode {
 }
 
 impl PlanNode {
-    /// The time the plan gives the node: its acquisition, then its loiter's whole orbits, else
-    /// its dwell.
+    /// The time the plan gives the node: its acquisition, then its loiter's whole orbits (none
+    /// for a pass), else its dwell.
     pub fn on_point_s(&self) -> f64 {
         self.acquire_s + self.loiter.map_or(self.dwell_s, |l| l.duration_s)
+    }
+
+    /// Whether the dwell is flown as a pass through the point (`plan::loiter::for_node`).
+    pub fn passes(&self) -> bool {
+        self.loiter.is_some_and(|l| l.is_pass())
     }
 }
 

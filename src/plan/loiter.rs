@@ -26,7 +26,7 @@
 use super::compile::{NodeRole, PlanNode};
 use super::hover::hovers;
 use super::{Sample, Trajectory};
-use crate::ir::{Configuration, Mission, Obstacles};
+use crate::ir::{Configuration, Mission, Obstacles, VehicleKind};
 use crate::wind::WindField;
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
@@ -62,13 +62,33 @@ pub struct Loiter {
 /// The loiter the plan gives `node`: for a vehicle that cannot hover, at an inspection point
 /// with a dwell, in the forecast wind there at the mission's start. `None` otherwise, and when
 /// the vehicle cannot beat that wind (it then circles in the air mass for the dwell).
+///
+/// An airship's dwell shorter than half an orbit is a pass ([`Loiter::is_pass`]): the orbits
+/// nearest to it are none. The vehicle flies through the point on its legs, which arrive and
+/// leave at the point's heading, and the plan gives the point no time of its own. Ours: an
+/// airship turning at 1 deg/s orbits a circle 1.5 km across in 15 minutes, for a dwell of a
+/// minute (corpus seed 2590051: four such orbits took 65 minutes of a 76-minute endurance), and
+/// spends the dwell kilometres from the point, where a pass is within half the dwell's distance
+/// of it. A point mass keeps at least one orbit: its orbits are short (tens of seconds) but in
+/// a wind near its airspeed, where it holds station in flight instead (`sim::flight::station`).
 pub fn for_node(mission: &Mission, node: &PlanNode) -> Option<Loiter> {
     if hovers(mission) || node.role != NodeRole::Inspect || node.dwell_s <= 0.0 {
         return None;
     }
     let p = node.config.position_m;
     let w = WindField::new(&mission.wind).forecast(0.0, &p);
-    plan(mission, &p, &node.config, w, node.dwell_s)
+    let l = plan(mission, &p, &node.config, w, node.dwell_s)?;
+    let orbit_s = l.duration_s / l.orbits as f64;
+    let airship = matches!(mission.vehicle.kind, VehicleKind::Airship(_));
+    Some(if airship && node.dwell_s < 0.5 * orbit_s {
+        Loiter {
+            orbits: 0,
+            duration_s: 0.0,
+            ..l
+        }
+    } else {
+        l
+    })
 }
 
 /// Each node's loiter ([`for_node`]).
@@ -153,6 +173,12 @@ pub fn plan(
 }
 
 impl Loiter {
+    /// A dwell flown as a pass through the point: no orbit ([`for_node`]). Its circle is the
+    /// one the vehicle would have flown (kept for the plan file's readers).
+    pub fn is_pass(&self) -> bool {
+        self.orbits == 0
+    }
+
     /// The loiter's reference from the point back to it, sampled every [`STEPS`]-th of a turn
     /// (times from 0).
     pub fn trajectory(&self, point: &Vector3<f64>) -> Trajectory {
@@ -349,6 +375,71 @@ mod tests {
             heading_rad,
             speed_mps,
         }
+    }
+
+    /// An inspection node of `mission` at `config` with a dwell.
+    fn node(c: Configuration, dwell_s: f64) -> PlanNode {
+        PlanNode {
+            name: "p".into(),
+            role: NodeRole::Inspect,
+            config: c,
+            dwell_s,
+            loiter: None,
+            acquire_s: 0.0,
+        }
+    }
+
+    /// An airship's dwell shorter than half its orbit is a pass, a longer one whole orbits; a
+    /// point mass keeps at least one orbit, however short its dwell.
+    #[test]
+    fn a_short_dwell_of_an_airship_is_a_pass() {
+        let airship = crate::check_source(include_str!("testdata/airship-survey.mission"))
+            .mission
+            .expect("the survey checks");
+        // "survey 2" with its dwell of 63 s, at its speed and heading within the checked limits.
+        let at = Configuration {
+            position_m: Vector3::new(121.0, 661.0, 179.0),
+            path_angle_rad: 0.0,
+            heading_rad: 302.3f64.to_radians(),
+            speed_mps: 9.72,
+        };
+        let pass = for_node(&airship, &node(at, 63.0)).expect("a loiter or a pass");
+        assert!(pass.is_pass(), "{pass:?}");
+        // Exactly none: the plan gives the point no time of its own.
+        assert!(pass.duration_s.abs() < 1e-12, "{pass:?}");
+        assert!(node_with(pass, at, 63.0).on_point_s().abs() < 1e-12);
+        // Its orbit (the circle a loiter would fly) is over 10 minutes: two of them for a dwell
+        // of twice that.
+        let orbit_s = plan(
+            &airship,
+            &at.position_m,
+            &at,
+            airship_wind(&airship, &at),
+            1.0,
+        )
+        .expect("an orbit")
+        .duration_s;
+        assert!(orbit_s > 600.0, "{orbit_s} s");
+        let long = for_node(&airship, &node(at, 2.0 * orbit_s)).expect("a loiter");
+        assert_eq!(long.orbits, 2);
+        assert!((long.duration_s - 2.0 * orbit_s).abs() < 1e-6 * orbit_s);
+        // The point mass: one whole orbit for a dwell of 1 s.
+        let m = mission();
+        let c = config(0.0, 2.0);
+        let l = for_node(&m, &node(c, 1.0)).expect("a loiter");
+        assert_eq!(l.orbits, 1);
+        assert!(!l.is_pass());
+    }
+
+    fn node_with(l: Loiter, c: Configuration, dwell_s: f64) -> PlanNode {
+        PlanNode {
+            loiter: Some(l),
+            ..node(c, dwell_s)
+        }
+    }
+
+    fn airship_wind(m: &Mission, c: &Configuration) -> Vector3<f64> {
+        WindField::new(&m.wind).forecast(0.0, &c.position_m)
     }
 
     /// Calm air: a circle of radius V / (0.7 omega) (the air heading turns as the ground

@@ -547,6 +547,24 @@ fn stopping_clear(mission: &Mission, measured: &Measured) -> bool {
     line_clear(&mission.obstacles, &measured.position_m, &stop)
 }
 
+/// How far from `point` a pass through it at `at_s` was over its dwell: the farthest recorded
+/// sample of tour `tour` within half the dwell either side of `at_s`, m (the vehicle sees the
+/// point for the dwell as it flies by).
+fn pass_farthest(
+    record: &Record,
+    tour: usize,
+    at_s: f64,
+    dwell_s: f64,
+    point: &Vector3<f64>,
+) -> f64 {
+    record
+        .samples
+        .iter()
+        .filter(|s| s.tour == tour && (s.t_s - at_s).abs() <= 0.5 * dwell_s)
+        .map(|s| (s.position_m - point).norm())
+        .fold(0.0, f64::max)
+}
+
 /// Step of [`line_clear`]'s check, m.
 const LINE_CHECK_M: f64 = 0.1;
 
@@ -784,6 +802,8 @@ fn fly_tour(
     let mut t = start_s;
     let mut count = TourCount::default();
     let mut points = Vec::new();
+    // The passes flown (`plan::loiter::Loiter::is_pass`): index in `points`, time, dwell, point.
+    let mut passes_at: Vec<(usize, f64, f64, Vector3<f64>)> = Vec::new();
     let hovers = crate::plan::hover::hovers(mission);
     // Station keeping and loiters re-planned at every arrival are the point mass's ([`station`],
     // [`reentry`]).
@@ -862,9 +882,14 @@ fn fly_tour(
         // vehicle does: the dwell starts from the configuration the leg arrives in, not from
         // wherever the vehicle entered the tolerance (corpus seed 2480085 entered it 1.5 m
         // from a tower, still turning, 47 degrees from its arrival heading).
-        let dwells_flying =
-            !hovers && target_node.role == NodeRole::Inspect && target_node.dwell_s > 0.0;
-        let to_end = acquires || dwells_flying;
+        // A pass (`plan::loiter::Loiter::is_pass`) is flown through: its leg to its end, as a
+        // dwell's, and on into the next leg without a loiter.
+        let passes = target_node.loiter.is_some_and(|l| l.is_pass());
+        let dwells_flying = !hovers
+            && target_node.role == NodeRole::Inspect
+            && target_node.dwell_s > 0.0
+            && !passes;
+        let to_end = acquires || dwells_flying || passes;
         // A point mass that can hold station at the point arrives into the wind ([`station`]).
         let station_point = dwells_flying && point_mass;
         if station_point {
@@ -986,11 +1011,18 @@ fn fly_tour(
                         };
                         adopted.adopt(ctx, &mut v, &mut supervisor, &mut reference, trajectory);
                     }
-                    None if hovers && kind == UpdateKind::Spatial => {
+                    None if hovers
+                        && kind == UpdateKind::Spatial
+                        && stopping_clear(mission, &measured) =>
+                    {
                         // Off its reference with no safe one from where it flies: the
                         // quadrotor stops where it is, then plans from the hover (the one
                         // trajectory a hovering vehicle always has: none closer to the
-                        // obstacles than it already is).
+                        // obstacles than it already is). Only where it can stop clear: one
+                        // whose braking line enters the clearance keeps its reference, which
+                        // the planner kept clear and which turns it away (below; corpus seed
+                        // 2580086: a stop taken at 4.6 m/s, 4.7 m from a pier, braked into it;
+                        // kept on its reference it passed 0.23 m from it).
                         count.failed += 1;
                         count.stops += 1;
                         hover::stop(ctx, &mut v, k, &mut t, measured.position_m)?;
@@ -1022,7 +1054,13 @@ fn fly_tour(
                         }
                         continue;
                     }
-                    None => supervisor.restart(t, remaining),
+                    None => {
+                        // No safe re-plan (or none that replaces the reference): the reference
+                        // is kept. A spatial update of a quadrotor that cannot stop clear
+                        // (above) is a failed re-plan.
+                        count.failed += usize::from(hovers && kind == UpdateKind::Spatial);
+                        supervisor.restart(t, remaining)
+                    }
                 }
                 reference.at(t)
             } else {
@@ -1096,7 +1134,11 @@ fn fly_tour(
         let reached = points
             .last()
             .is_some_and(|p| p.outcome == PointOutcome::Reached);
-        if reached && target_node.dwell_s > 0.0 {
+        if reached && passes {
+            // Its dwell is the pass: measured once the tour is flown ([`pass_farthest`]).
+            passes_at.push((points.len() - 1, t, target_node.dwell_s, target.position_m));
+        }
+        if reached && target_node.dwell_s > 0.0 && !passes {
             let until = t + target_node.dwell_s;
             let measured = ctx.measure(&v, t);
             let w = ctx.truth.truth(t, &measured.position_m);
@@ -1199,6 +1241,9 @@ fn fly_tour(
         }
     }
     let flown_s = t - start_s;
+    for (i, at_s, dwell_s, point) in passes_at {
+        points[i].dwell_farthest_m = Some(pass_farthest(&ctx.record, k, at_s, dwell_s, &point));
+    }
     // The base's return is not an inspection: its outcome says whether the tour came back.
     let mut back = true;
     let points: Vec<PointReport> = points
@@ -1282,6 +1327,23 @@ mod testdata_flights {
         // back to its base.
         assert!(highest < 1e-9, "{highest} m off the plan's altitude");
         assert!(flight.report.success);
+    }
+
+    /// A quadrotor off its reference at speed by a pier, with no safe re-plan, stops only where
+    /// its braking line keeps the clearance; otherwise it keeps its reference, which turns it
+    /// away from the pier.
+    #[test]
+    fn a_quadrotor_that_cannot_stop_clear_keeps_its_reference() {
+        let (_, flight) = fly(include_str!("testdata/stop-clear.mission"));
+        let report = &flight.report;
+        assert!(!report.collision, "{report:?}");
+        let clearance = report.min_clearance_m.expect("an obstacle");
+        // Kept on its reference it passes 0.23 m from pier P5 (inside the 2 m clearance: the
+        // lag in that turn is 3.8 m, docs/simulation.md); stopped there it hit the pier (0 m).
+        // 0.1 m is the line between the two.
+        assert!(clearance > 0.1, "{clearance} m");
+        assert!(report.tours[0].failed_updates > 0, "{report:?}");
+        assert_eq!(report.points_inspected, report.points_total);
     }
 
     /// A point mass in a wind within its airspeed range holds station at its points by a pier
