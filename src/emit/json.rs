@@ -199,7 +199,8 @@ pub struct Node {
     pub hover: bool,
     /// How a vehicle that cannot hover flies the dwell: whole orbits of a ground-fixed circle
     /// from the point back to it, `duration_s` in all (the time the tour gives the point).
-    /// Absent for a hovering vehicle and a node without dwell.
+    /// `orbits` 0 is a pass: an airship's dwell shorter than half an orbit, flown through the
+    /// point (`duration_s` 0). Absent for a hovering vehicle and a node without dwell.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub loiter: Option<Loiter>,
     /// The time the tour gives a vehicle that stops here to acquire the point (within the
