@@ -1013,7 +1013,8 @@ fn fly_tour(
                     }
                     None if hovers
                         && kind == UpdateKind::Spatial
-                        && stopping_clear(mission, &measured) =>
+                        && (stopping_clear(mission, &measured)
+                            || w.norm() >= mission.limits.speed_mps.max) =>
                     {
                         // Off its reference with no safe one from where it flies: the
                         // quadrotor stops where it is, then plans from the hover (the one
@@ -1022,7 +1023,11 @@ fn fly_tour(
                         // whose braking line enters the clearance keeps its reference, which
                         // the planner kept clear and which turns it away (below; corpus seed
                         // 2580086: a stop taken at 4.6 m/s, 4.7 m from a pier, braked into it;
-                        // kept on its reference it passed 0.23 m from it).
+                        // kept on its reference it passed 0.23 m from it). In a wind it cannot
+                        // outfly (as fast as its top speed) it stops all the same: no reference
+                        // can be flown there, the hold alone holds it (corpus seed 2630029,
+                        // under a deck in a 7 m/s gust for a top speed of 5 m/s, kept its
+                        // reference and was blown into the abutment).
                         count.failed += 1;
                         count.stops += 1;
                         hover::stop(ctx, &mut v, k, &mut t, measured.position_m)?;
