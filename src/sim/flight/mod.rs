@@ -1351,6 +1351,21 @@ mod testdata_flights {
         assert_eq!(report.points_inspected, report.points_total);
     }
 
+    /// ... but in a wind as fast as its top speed it stops wherever it is: no reference can be
+    /// flown there.
+    #[test]
+    fn a_quadrotor_in_a_wind_it_cannot_outfly_stops() {
+        let (_, flight) = fly(include_str!("testdata/stop-in-gust.mission"));
+        let report = &flight.report;
+        assert!(!report.collision, "{report:?}");
+        let clearance = report.min_clearance_m.expect("an obstacle");
+        // Held by its stops it comes within 1.08 m of the abutment (inside the 3 m clearance:
+        // the gust blows it there between stops); kept on its reference it was blown into it
+        // (0 m). 0.5 m is between the two.
+        assert!(clearance > 0.5, "{clearance} m");
+        assert!(report.tours[0].safety_stops > 0, "{report:?}");
+    }
+
     /// A point mass in a wind within its airspeed range holds station at its points by a pier
     /// (`station`): its loiters there would be circles of 22 m radius, through the pier.
     #[test]
