@@ -1305,6 +1305,12 @@ mod testdata_flights {
             .fold(0.0, f64::max)
     }
 
+    /// The least clearance of a flight that did not collide, m.
+    fn clear_of_collision(report: &crate::sim::report::Report) -> f64 {
+        assert!(!report.collision, "{report:?}");
+        report.min_clearance_m.expect("an obstacle")
+    }
+
     /// A planar mission's law does not correct the altitude, so its virtual vehicle keeps the
     /// plan's: before, it rose with the vertical wind the estimate measured, and was reset to the
     /// measured altitude at each re-plan (corpus seed 2480083 climbed away at 60 degrees, then
@@ -1341,8 +1347,7 @@ mod testdata_flights {
     fn a_quadrotor_that_cannot_stop_clear_keeps_its_reference() {
         let (_, flight) = fly(include_str!("testdata/stop-clear.mission"));
         let report = &flight.report;
-        assert!(!report.collision, "{report:?}");
-        let clearance = report.min_clearance_m.expect("an obstacle");
+        let clearance = clear_of_collision(report);
         // Kept on its reference it passes 0.23 m from pier P5 (inside the 2 m clearance: the
         // lag in that turn is 3.8 m, docs/simulation.md); stopped there it hit the pier (0 m).
         // 0.1 m is the line between the two.
@@ -1357,8 +1362,7 @@ mod testdata_flights {
     fn a_quadrotor_in_a_wind_it_cannot_outfly_stops() {
         let (_, flight) = fly(include_str!("testdata/stop-in-gust.mission"));
         let report = &flight.report;
-        assert!(!report.collision, "{report:?}");
-        let clearance = report.min_clearance_m.expect("an obstacle");
+        let clearance = clear_of_collision(report);
         // Held by its stops it comes within 1.08 m of the abutment (inside the 3 m clearance:
         // the gust blows it there between stops); kept on its reference it was blown into it
         // (0 m). 0.5 m is between the two.
